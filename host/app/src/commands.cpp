@@ -1,0 +1,16 @@
+// the subcommand table: one line per subcommand, each implemented in its own *_cmd.cpp
+#include "command.hpp"
+
+namespace cathlab::app {
+
+int demo_main(int argc, char** argv);
+
+const Command* commands() {
+  static const Command table[] = {
+      {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
+      {nullptr, nullptr, nullptr},
+  };
+  return table;
+}
+
+}  // namespace cathlab::app
