@@ -6,6 +6,7 @@
 // read off its type or its name. Header-only, constexpr, no heap: builds for the MCU too.
 #pragma once
 
+#include <compare>
 #include <cstdint>
 
 namespace cathlab {

@@ -1,0 +1,1 @@
+cathlab_benchmark(bench_wire wire_bench.cpp LIBS cathlab_shared)
