@@ -3,3 +3,21 @@ cathlab_test(firmware_tests
   counter_test.cpp debounce_test.cpp bench_encoder_test.cpp app_test.cpp fake_board.cpp
   LIBS cathlab_fw_logic LABELS firmware)
 cathlab_warnings(firmware_tests)
+
+# end-to-end bench test: the qemu image through a pty (needs the cross-built image and qemu)
+find_program(CATHLAB_QEMU_SYSTEM_ARM qemu-system-arm)
+if(TARGET cathlab_firmware AND CATHLAB_QEMU_SYSTEM_ARM)
+  # one ctest entry (not discovered per case) so that it can carry its own timeout
+  add_executable(firmware_bench_tests qemu_bench_test.cpp pty_link.cpp)
+  target_link_libraries(firmware_bench_tests PRIVATE cathlab_shared GTest::gtest GTest::gtest_main)
+  set_target_properties(firmware_bench_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
+  cathlab_warnings(firmware_bench_tests)
+  target_compile_definitions(firmware_bench_tests PRIVATE
+    QEMU_SYSTEM_ARM="${CATHLAB_QEMU_SYSTEM_ARM}"
+    CATHLAB_QEMU_IMAGE="${CATHLAB_FIRMWARE_DIR}/qemu_netduino2.elf")
+  add_dependencies(firmware_bench_tests cathlab_firmware)
+  add_test(NAME firmware.qemu_bench COMMAND firmware_bench_tests)
+  set_tests_properties(firmware.qemu_bench PROPERTIES LABELS firmware TIMEOUT 60)
+elseif(CATHLAB_FIRMWARE)
+  message(STATUS "firmware: qemu bench test skipped (no cross-built image or no qemu-system-arm)")
+endif()

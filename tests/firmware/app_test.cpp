@@ -193,12 +193,14 @@ TEST_F(AppTest, RateChangesTakeEffectAtTheNextTickAcrossTheRange) {
     command(fake::cmd_rate(hz));
     const auto d = run(30);
     ASSERT_EQ(d.frames.size(), 30u) << hz;
-    // the first tick ends the period that was running; the new one applies from then on
+    // the timer interrupt arms the new period at the next tick, so the period running then and
+    // the one after it keep the old length; from the third tick on, the new one applies
     EXPECT_EQ(d.frames[0].sample_period_us, expect_period) << hz;
+    EXPECT_EQ(d.frames[1].sample_period_us, expect_period) << hz;
     expect_period = period_of_rate(hz);
     for (std::size_t n = 0; n < d.frames.size(); ++n) {
       const auto& f = d.frames[n];
-      if (n > 0) {
+      if (n > 1) {
         EXPECT_EQ(f.sample_period_us, expect_period) << hz;
       }
       EXPECT_EQ(f.t_us - t_prev, f.sample_period_us) << hz << " frame " << n;

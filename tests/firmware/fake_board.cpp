@@ -99,11 +99,11 @@ bool board_reset_was_watchdog() { return fake::board().watchdog_reset; }
 std::uint64_t board_time_us() { return fake::board().now_us; }
 void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler) {
   auto& b = fake::board();
-  b.period_us = b.next_period_us = period_us;
+  b.period_us = b.armed_period_us = b.requested_period_us = period_us;
   b.handler = handler;
   ++b.timer_starts;
 }
-void board_sample_timer_set_period(std::uint32_t period_us) { fake::board().next_period_us = period_us; }
+void board_sample_timer_set_period(std::uint32_t period_us) { fake::board().requested_period_us = period_us; }
 std::uint32_t board_encoder_raw(cathlab::fw::Axis axis) {
   auto& b = fake::board();
   const std::uint32_t mask = b.info.counter_bits >= 32 ? 0xFFFFFFFFu : ((1u << b.info.counter_bits) - 1u);

@@ -19,7 +19,8 @@ struct Board {
   bool watchdog_reset{false};
   std::uint64_t now_us{0};
   std::uint32_t period_us{0};           // running period
-  std::uint32_t next_period_us{0};      // takes effect at the next tick (ARR preload)
+  std::uint32_t armed_period_us{0};     // loaded into the timer at the next tick (ARR preload)
+  std::uint32_t requested_period_us{0}; // set_period: armed by the next tick
   cathlab::fw::TickHandler handler{nullptr};
   int timer_starts{0};
   std::uint32_t raw[cathlab::fw::kAxes]{};
@@ -33,11 +34,13 @@ struct Board {
   std::uint32_t feeds{0};
   bool led{false};
 
-  // one timer period: the interrupt fires at the end of the running period
+  // one timer period: the interrupt fires at the end of the running period and, like the real
+  // boards' timer interrupts, arms a requested period for the period after the one starting
   void tick() {
     now_us += period_us;
     const std::uint32_t ended = period_us;
-    period_us = next_period_us;
+    period_us = armed_period_us;
+    armed_period_us = requested_period_us;
     handler(now_us, ended);
   }
 };

@@ -41,8 +41,9 @@ void App::process(const Snapshot& s) {
   debounce_.update(s.inputs_raw);
 
   // heartbeat: slow blink when healthy, fast when a sticky flag is up, steady when idle
-  const std::uint64_t half_us = status_.bits() != 0 ? 62500u : 250000u;
-  board_status_led(!s.streaming || ((s.t_us / half_us) & 1u) == 0u);
+  // (shifts, not a 64-bit division: 2^18 us = 0.26 s, 2^16 us = 66 ms)
+  const unsigned shift = status_.bits() != 0 ? 16u : 18u;
+  board_status_led(!s.streaming || ((s.t_us >> shift) & 1u) == 0u);
 
   if (s.streaming) send_frame(s);
 }

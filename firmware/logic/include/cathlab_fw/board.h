@@ -24,9 +24,10 @@ struct BoardInfo {
   bool bench_encoder;                    // encoder source is the bench source driven by BenchMotion
 };
 
-// called from the sampling-timer interrupt once per period: t_us is the device time of the
-// tick, period_us the length of the period that just ended (a new period set with
-// board_sample_timer_set_period takes effect at the next tick boundary, like an ARR preload)
+// called from the sampling-timer interrupt once per period: t_us is the device time read in the
+// interrupt, period_us the programmed length of the period that just ended. A period set with
+// board_sample_timer_set_period is armed by the next tick (the only writer of the reload
+// register, so there is no race with the running period) and runs from the tick after it.
 using TickHandler = void (*)(std::uint64_t t_us, std::uint32_t period_us);
 
 }  // namespace cathlab::fw
@@ -39,8 +40,8 @@ bool board_reset_was_watchdog();           // reset cause of this boot
 // free-running device time [us]; monotonic, 64-bit
 std::uint64_t board_time_us();
 
-// sampling timer: starts calling `handler` every period_us; set_period changes the period from
-// the next tick on
+// sampling timer: starts calling `handler` every period_us; set_period requests a new period
+// (in effect within two ticks, see TickHandler)
 void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler);
 void board_sample_timer_set_period(std::uint32_t period_us);
 

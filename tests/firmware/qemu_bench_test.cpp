@@ -1,0 +1,380 @@
+// qemu_bench_test — end to end on the bench target: boot the netduino2 image in qemu, talk to it
+// through the pty of its USART with the host's serial code (pty_link) and the shared codec,
+// drive a motion trajectory with bench_motion, and check every frame that comes back:
+//   - seq has no gap from the first frame to the last,
+//   - counts (both axes) equal the injected trajectory exactly, through many 16-bit wraps both ways,
+//   - index pulses and latched index counts match the trajectory's crossings of counts_per_rev,
+//   - pedals follow the segments' levels after the debounce window,
+//   - device time advances by the frame's sample period (continuity, not wall clock), across
+//     rate changes 1 kHz -> 4 kHz -> 100 Hz,
+//   - garbage and truncated commands mid-stream are flagged, and the stream goes on.
+// qemu runs with -icount (virtual time from the instruction count: deterministic, no dropped
+// ticks) and sleep=off (idle time is skipped, so the stream runs as fast as qemu + pty allow);
+// faults end qemu through semihosting. Prints the sustained frame rate at 4 kHz.
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdint>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "cathlab/wire/codec.hpp"
+#include "cathlab/wire/sequence.hpp"
+#include "pty_link.hpp"
+
+extern char** environ;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+// ---- qemu process: spawn, find the pty it made, stop ----
+class Qemu {
+ public:
+  ~Qemu() { stop(); }
+  bool start(const std::string& image, std::string& pty, std::string& err) {
+    int out[2];
+    if (pipe(out) != 0) return err = "pipe failed", false;
+    posix_spawn_file_actions_t fa;
+    posix_spawn_file_actions_init(&fa);
+    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
+    posix_spawn_file_actions_adddup2(&fa, out[1], 2);
+    posix_spawn_file_actions_addclose(&fa, out[0]);
+    std::vector<std::string> args = {QEMU_SYSTEM_ARM, "-M", "netduino2", "-nographic", "-monitor", "none",
+                                     "-chardev", "pty,id=rig", "-serial", "chardev:rig",
+                                     "-icount", "shift=3,sleep=off",
+                                     "-semihosting-config", "enable=on,target=native",
+                                     "-no-reboot", "-kernel", image};
+    std::vector<char*> argv;
+    for (auto& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    const int rc = posix_spawn(&pid_, QEMU_SYSTEM_ARM, &fa, nullptr, argv.data(), environ);
+    posix_spawn_file_actions_destroy(&fa);
+    close(out[1]);
+    if (rc != 0) {
+      close(out[0]);
+      return err = "posix_spawn qemu failed", false;
+    }
+    out_ = out[0];
+    // "char device redirected to /dev/pts/N (label rig)"
+    std::string text;
+    const auto deadline = Clock::now() + std::chrono::seconds(10);
+    while (Clock::now() < deadline) {
+      pollfd p{out_, POLLIN, 0};
+      if (poll(&p, 1, 100) <= 0) continue;
+      char buf[256];
+      const ssize_t n = read(out_, buf, sizeof buf);
+      if (n <= 0) break;
+      text.append(buf, static_cast<std::size_t>(n));
+      const auto at = text.find("redirected to ");
+      if (at != std::string::npos) {
+        const auto end = text.find(' ', at + 14);
+        if (end != std::string::npos) {
+          pty = text.substr(at + 14, end - at - 14);
+          fcntl(out_, F_SETFL, O_NONBLOCK);
+          return true;
+        }
+      }
+    }
+    err = "qemu did not report its pty; output: " + text;
+    return false;
+  }
+  // exit status if qemu has ended (-1 while running)
+  int exited() {
+    if (pid_ <= 0) return status_;
+    int st = 0;
+    if (waitpid(pid_, &st, WNOHANG) == pid_) {
+      pid_ = -1;
+      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    }
+    return pid_ > 0 ? -1 : status_;
+  }
+  void stop() {
+    if (pid_ > 0) {
+      kill(pid_, SIGTERM);
+      int st = 0;
+      waitpid(pid_, &st, 0);
+      pid_ = -1;
+    }
+    if (out_ >= 0) close(out_);
+    out_ = -1;
+  }
+
+ private:
+  pid_t pid_{-1};
+  int out_{-1};
+  int status_{-1};
+};
+
+// ---- host side of the protocol ----
+std::vector<std::uint8_t> framed(const cathlab_rig_HostCommand& c) {
+  std::uint8_t buf[cathlab::wire::kMaxHostFrameBytes];
+  const auto n = cathlab::wire::encode_host_command(c, buf, sizeof buf);
+  return {buf, buf + n};
+}
+cathlab_rig_HostCommand cmd(pb_size_t tag) {
+  cathlab_rig_HostCommand c = cathlab_rig_HostCommand_init_zero;
+  c.which_body = tag;
+  return c;
+}
+cathlab_rig_HostCommand rate(std::uint32_t hz) {
+  auto c = cmd(cathlab_rig_HostCommand_set_rate_tag);
+  c.body.set_rate.rate_hz = hz;
+  return c;
+}
+
+struct Segment {
+  std::int32_t ins, tw;
+  std::uint32_t samples, inputs;
+};
+
+// position after each tick, as the bench source defines it (bench_encoder.hpp)
+struct Expected {
+  std::vector<std::int64_t> pos[2];
+  std::vector<std::int64_t> index[2];   // last multiple of cpr stepped onto (latched counts)
+  std::vector<bool> index_event[2];     // a crossing happened on this tick
+  std::vector<std::uint32_t> inputs;    // raw pedal levels on this tick
+  std::vector<std::size_t> seg_start;   // tick index where each segment starts
+};
+
+std::int64_t floor_div(std::int64_t a, std::int64_t b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+
+Expected expand(const std::vector<Segment>& segs, const std::uint32_t cpr[2]) {
+  Expected e;
+  std::int64_t p[2] = {0, 0}, idx[2] = {0, 0};
+  for (const auto& s : segs) {
+    const std::uint32_t n = s.samples == 0 ? 1 : s.samples;
+    const std::int64_t start[2] = {p[0], p[1]};
+    const std::int64_t d[2] = {s.ins, s.tw};
+    e.seg_start.push_back(e.inputs.size());
+    for (std::uint32_t k = 1; k <= n; ++k) {
+      for (int a = 0; a < 2; ++a) {
+        const std::int64_t np = start[a] + d[a] * k / n;
+        bool ev = false;
+        if (cpr[a] != 0 && np != p[a]) {
+          const std::int64_t c = cpr[a];
+          const std::int64_t m = np > p[a] ? floor_div(np, c) * c : -floor_div(-np, c) * c;
+          if ((np > p[a] && m > p[a]) || (np < p[a] && m < p[a])) {
+            idx[a] = m;
+            ev = true;
+          }
+        }
+        p[a] = np;
+        e.pos[a].push_back(p[a]);
+        e.index[a].push_back(idx[a]);
+        e.index_event[a].push_back(ev);
+      }
+      e.inputs.push_back(s.inputs);
+    }
+  }
+  return e;
+}
+
+}  // namespace
+
+TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
+  const auto t_begin = Clock::now();
+  Qemu qemu;
+  std::string pty, err;
+  ASSERT_TRUE(qemu.start(CATHLAB_QEMU_IMAGE, pty, err)) << err;
+  bench::PtyLink link;
+  ASSERT_TRUE(link.open(pty)) << link.error();
+
+  cathlab::wire::DeviceMessageDecoder decoder;
+  std::vector<cathlab_rig_RigFrame> frames;
+  std::vector<cathlab_rig_DeviceInfo> infos;
+  std::vector<std::uint8_t> rx(1 << 16);
+  auto pump = [&](int timeout_ms) {
+    const long n = link.read_some(rx.data(), rx.size(), timeout_ms);
+    if (n <= 0) return;
+    decoder.feed(rx.data(), static_cast<std::size_t>(n), [&](const cathlab_rig_DeviceMessage& m) {
+      if (m.which_body == cathlab_rig_DeviceMessage_frame_tag) frames.push_back(m.body.frame);
+      if (m.which_body == cathlab_rig_DeviceMessage_info_tag) infos.push_back(m.body.info);
+    });
+  };
+  auto send = [&](const std::vector<std::uint8_t>& b) { ASSERT_TRUE(link.write_all(b.data(), b.size())) << link.error(); };
+
+  // 1. connect: qemu forwards the pty only once it notices the open, so ask until it answers
+  const std::uint8_t delim = 0;
+  const auto connect_deadline = Clock::now() + std::chrono::seconds(10);
+  while (infos.empty() && Clock::now() < connect_deadline) {
+    link.write_all(&delim, 1);
+    send(framed(cmd(cathlab_rig_HostCommand_request_info_tag)));
+    pump(200);
+    ASSERT_EQ(qemu.exited(), -1) << "qemu ended during connect";
+  }
+  ASSERT_FALSE(infos.empty()) << "no DeviceInfo from the bench image";
+  const auto info = infos.back();
+  EXPECT_STREQ(info.board_id, "qemu-netduino2");
+  EXPECT_EQ(info.protocol_version, 1u);
+  EXPECT_EQ(info.max_rate_hz, 4000u);
+  const std::uint32_t cpr[2] = {info.insertion_counts_per_rev, info.twist_counts_per_rev};
+  ASSERT_GT(cpr[0], 0u);
+  const auto t_connected = Clock::now();
+
+  // 2. the trajectory: 15 segments (the bench FIFO holds 16), ~14 800 ticks, speeds up to
+  // 12 000 counts/tick (below the 2^14 plausibility limit of the 16-bit bench counter), so the
+  // insertion axis wraps the 16-bit counter ~200 times in each direction
+  const std::uint32_t F = cathlab_rig_InputBit_INPUT_PEDAL_FLUORO, C = cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST;
+  const std::vector<Segment> segs = {
+      {3000, -500, 300, 0},          {0, 0, 200, F},
+      {2400000, 409600, 1000, F},    {-12000000, -1228800, 1000, 0},   // 12 000 counts/tick back
+      {9600000, 40960, 2000, C},     {7, -3, 1, C | F},                // single-tick step
+      {-1, 1, 0, C | F},             {123457, -98765, 777, 0},
+      {-6000000, 1000000, 2000, F},  {5999999, -999999, 3000, 0},
+      {1, 1, 100, C},                {-150000, 0, 1500, 0},
+      {150000, 0, 1500, F},          {0, -2, 2, 0},
+      {0, 0, 1419, 0}};
+  const Expected exp = expand(segs, cpr);
+  const std::size_t ticks = exp.inputs.size();
+
+  // zero, 1 kHz, the trajectory, start: in order, motion begins with the first streamed tick
+  {
+    std::vector<std::uint8_t> burst;
+    auto add = [&](const cathlab_rig_HostCommand& c) { auto f = framed(c); burst.insert(burst.end(), f.begin(), f.end()); };
+    auto z = cmd(cathlab_rig_HostCommand_zero_tag);
+    z.body.zero.axis = cathlab_rig_Axis_AXIS_BOTH;
+    add(z);
+    add(rate(1000));
+    for (const auto& s : segs) {
+      auto b = cmd(cathlab_rig_HostCommand_bench_motion_tag);
+      b.body.bench_motion = {s.ins, s.tw, s.samples, s.inputs};
+      add(b);
+    }
+    add(cmd(cathlab_rig_HostCommand_start_stream_tag));
+    send(burst);
+  }
+
+  // 3. stream: 1 kHz for 400 frames, 4 kHz, garbage at 1500, clear_status at 3000, 100 Hz for the
+  // last 200 frames
+  const std::size_t kTo4k = 400, kGarbage = 1500, kClear = 3000, kTo100 = ticks - 200;
+  bool sent_4k = false, sent_garbage = false, sent_clear = false, sent_100 = false;
+  std::size_t garbage_at = 0, clear_at = 0;
+  Clock::time_point t4k_first{}, t4k_last{};
+  std::size_t n4k = 0;
+  const auto deadline = t_connected + std::chrono::seconds(25);
+  std::mt19937 rng(9);
+  while (frames.size() < ticks && Clock::now() < deadline) {
+    const std::size_t before = frames.size();
+    pump(100);
+    const auto now = Clock::now();
+    for (std::size_t i = before; i < frames.size(); ++i) {
+      if (frames[i].sample_period_us == 250) {
+        if (n4k == 0) t4k_first = now;
+        t4k_last = now;
+        ++n4k;
+      }
+    }
+    ASSERT_EQ(qemu.exited(), -1) << "qemu ended mid-stream (fault -> semihosting exit)";
+    if (!sent_4k && frames.size() >= kTo4k) { send(framed(rate(4000))); sent_4k = true; }
+    if (!sent_garbage && frames.size() >= kGarbage) {
+      std::vector<std::uint8_t> junk;
+      for (int i = 0; i < 200; ++i) junk.push_back(static_cast<std::uint8_t>(rng()));
+      junk.push_back(0);
+      auto f = framed(rate(100));
+      junk.insert(junk.end(), f.begin(), f.begin() + static_cast<long>(f.size() / 2));  // truncated set_rate
+      junk.push_back(0);
+      send(junk);
+      garbage_at = frames.size();
+      sent_garbage = true;
+    }
+    if (!sent_clear && frames.size() >= kClear) { send(framed(cmd(cathlab_rig_HostCommand_clear_status_tag))); clear_at = frames.size(); sent_clear = true; }
+    if (!sent_100 && frames.size() >= kTo100) { send(framed(rate(100))); sent_100 = true; }
+  }
+  send(framed(cmd(cathlab_rig_HostCommand_stop_stream_tag)));
+  ASSERT_EQ(qemu.exited(), -1) << "qemu ended";
+  qemu.stop();
+  const double stream_s = std::chrono::duration<double>(Clock::now() - t_connected).count();
+  ASSERT_GE(frames.size(), ticks) << "stream too slow: " << frames.size() << " of " << ticks << " frames in 25 s";
+
+  // 4. every frame
+  cathlab::wire::SeqTracker seq;
+  std::size_t bad_counts = 0, bad_time = 0, bad_index = 0, bad_inputs = 0;
+  std::uint32_t period_prev = 0;
+  bool saw_rejected = false;
+  std::size_t cleared_at = 0;
+  for (std::size_t n = 0; n < ticks; ++n) {
+    const auto& f = frames[n];
+    const auto ev = seq.on_frame(f.seq);
+    ASSERT_TRUE(ev == cathlab::wire::SeqEvent::kFirst || ev == cathlab::wire::SeqEvent::kInOrder)
+        << "seq gap/jump at frame " << n << ": seq " << f.seq;
+    // counts: frame n shows the trajectory after tick n
+    if (f.insertion_counts != static_cast<std::int32_t>(exp.pos[0][n]) ||
+        f.twist_counts != static_cast<std::int32_t>(exp.pos[1][n])) {
+      if (bad_counts++ < 5)
+        ADD_FAILURE() << "frame " << n << ": counts " << f.insertion_counts << "/" << f.twist_counts << ", injected "
+                      << exp.pos[0][n] << "/" << exp.pos[1][n];
+    }
+    // index: latched counts, and the event bit exactly on the crossing tick
+    for (int a = 0; a < 2; ++a) {
+      const std::int32_t got_idx = a == 0 ? f.insertion_index_counts : f.twist_index_counts;
+      const std::uint32_t bit = a == 0 ? cathlab_rig_InputBit_INPUT_INSERTION_INDEX : cathlab_rig_InputBit_INPUT_TWIST_INDEX;
+      if (got_idx != static_cast<std::int32_t>(exp.index[a][n]) || ((f.inputs & bit) != 0) != exp.index_event[a][n]) {
+        if (bad_index++ < 5) ADD_FAILURE() << "frame " << n << " axis " << a << ": index " << got_idx << " expected " << exp.index[a][n];
+      }
+    }
+    // pedals: the debounce window is at most 20 ticks (5 ms at 4 kHz); past it the level must
+    // show, and a change never shows on its own first tick (>= 2 samples)
+    const std::uint32_t pedals = f.inputs & (cathlab_rig_InputBit_INPUT_PEDAL_FLUORO | cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST);
+    bool stable20 = n >= 20;
+    for (std::size_t k = n >= 20 ? n - 20 : 0; k <= n && stable20; ++k) stable20 = exp.inputs[k] == exp.inputs[n];
+    const std::uint32_t pedals_before = n > 0 ? (frames[n - 1].inputs & 3u) : 0u;
+    const bool first_tick_of_change = n > 0 && exp.inputs[n] != exp.inputs[n - 1];
+    const bool too_early = first_tick_of_change && pedals == exp.inputs[n] && pedals_before != exp.inputs[n];
+    if ((stable20 && pedals != exp.inputs[n]) || too_early) {
+      if (bad_inputs++ < 5) ADD_FAILURE() << "frame " << n << ": pedals " << pedals << " expected " << exp.inputs[n];
+    }
+    // time continuity: each frame is one programmed period after the previous one; a dropped
+    // tick would show as a whole extra period. Tolerance 10 us: the real target's jitter budget.
+    if (n > 0) {
+      const std::int64_t dt = static_cast<std::int64_t>(f.t_us - frames[n - 1].t_us);
+      if (std::llabs(dt - static_cast<std::int64_t>(f.sample_period_us)) > 10) {
+        if (bad_time++ < 5) ADD_FAILURE() << "frame " << n << ": dt " << dt << " us, period " << f.sample_period_us;
+      }
+    }
+    // periods only ever take the requested values
+    EXPECT_TRUE(f.sample_period_us == 1000 || f.sample_period_us == 250 || f.sample_period_us == 10000) << n;
+    if (period_prev != 0 && f.sample_period_us != period_prev) {
+      const bool ok = (period_prev == 1000 && f.sample_period_us == 250 && n >= kTo4k) ||
+                      (period_prev == 250 && f.sample_period_us == 10000 && n >= kTo100);
+      EXPECT_TRUE(ok) << "unexpected period change at frame " << n;
+    }
+    period_prev = f.sample_period_us;
+    // status: clean until the garbage, COMMAND_REJECTED (only) until clear_status, clean after
+    const std::uint32_t rejected = cathlab_rig_StatusBit_STATUS_COMMAND_REJECTED;
+    if (n < garbage_at) {
+      EXPECT_EQ(f.status, 0u) << n;
+    }
+    if (f.status == rejected) saw_rejected = true;
+    EXPECT_TRUE(f.status == 0u || f.status == rejected) << "frame " << n << " status " << f.status;
+    // frames already in the pty when clear_status went out still carry the flag; from the
+    // first clean one on, all must be clean
+    if (n > clear_at && f.status == 0u && cleared_at == 0) cleared_at = n;
+    if (cleared_at != 0) {
+      EXPECT_EQ(f.status, 0u) << n;
+    }
+  }
+  EXPECT_TRUE(saw_rejected) << "garbage was not flagged";
+  EXPECT_NE(cleared_at, 0u) << "clear_status had no effect";
+  EXPECT_EQ(bad_counts, 0u);
+  EXPECT_EQ(bad_index, 0u);
+  EXPECT_EQ(bad_inputs, 0u);
+  EXPECT_EQ(bad_time, 0u);
+  EXPECT_EQ(frames[ticks - 1].sample_period_us, 10000u);
+
+  const double fps = n4k > 1 ? static_cast<double>(n4k - 1) / std::chrono::duration<double>(t4k_last - t4k_first).count() : 0.0;
+  const double total_s = std::chrono::duration<double>(Clock::now() - t_begin).count();
+  std::printf("qemu bench: %zu frames checked; 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
+              "stream %.2f s, whole test %.2f s\n",
+              ticks, n4k, fps, stream_s, total_s);
+  RecordProperty("frames_per_s_4khz", static_cast<int>(fps));
+}
