@@ -14,10 +14,11 @@ set(CMAKE_C_STANDARD 11)
 set(CMAKE_EXECUTABLE_SUFFIX .elf)
 
 set(ROOT ${CATHLAB_ROOT})
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
 include(${ROOT}/cmake/nanopb.cmake)
 cathlab_nanopb_generate(RIG_PB_SRCS ${CMAKE_BINARY_DIR}/gen ${ROOT}/proto/rig.proto)
 
-set(COMMON_FLAGS -Os -g -ffunction-sections -fdata-sections -fstack-usage -Wall -Wextra)
+set(COMMON_FLAGS -Os -g -ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -Wall -Wextra)
 set(CXX_FLAGS -fno-exceptions -fno-rtti -fno-threadsafe-statics -fno-use-cxa-atexit)
 set(FW_SOURCES
   ${ROOT}/firmware/logic/src/app.cpp
@@ -36,7 +37,7 @@ set(FW_SOURCES
 
 # cathlab_board(NAME folder CPU flags... FLASH_BUDGET bytes RAM_BUDGET bytes [SOURCES ...] [PINMAP json])
 function(cathlab_board name)
-  cmake_parse_arguments(B "" "FOLDER;FLASH_BUDGET;RAM_BUDGET;PINMAP" "CPU;SOURCES" ${ARGN})
+  cmake_parse_arguments(B "" "FOLDER;FLASH_BUDGET;RAM_BUDGET;PINMAP;STACK_ROOTS" "CPU;SOURCES" ${ARGN})
   set(dir ${ROOT}/firmware/boards/${B_FOLDER})
   add_executable(${name} ${FW_SOURCES} ${B_SOURCES})
   target_include_directories(${name} PRIVATE ${ROOT}/firmware/logic/include ${ROOT}/shared/include
@@ -62,6 +63,8 @@ function(cathlab_board name)
     COMMAND ${CMAKE_COMMAND} -DELF=$<TARGET_FILE:${name}> -DSIZE=${CMAKE_SIZE} -DNAME=${name}
             -DFLASH_BUDGET=${B_FLASH_BUDGET} -DRAM_BUDGET=${B_RAM_BUDGET} -DSU_DIR=${CMAKE_BINARY_DIR}/CMakeFiles/${name}.dir
             -P ${CMAKE_CURRENT_SOURCE_DIR}/report_size.cmake
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/stack_report.py ${CMAKE_BINARY_DIR}/CMakeFiles/${name}.dir
+            --roots ${B_STACK_ROOTS} --indirect Handler=tick_trampoline,pb_write=buf_write,pb_read=buf_read --recursion 2
     VERBATIM)
 endfunction()
 
@@ -70,10 +73,12 @@ cathlab_board(cathlab_f411 FOLDER cathlab_f411
   CPU -mcpu=cortex-m4 -mthumb -mfloat-abi=soft
   SOURCES ${ROOT}/firmware/boards/cathlab_f411/board.cpp
   PINMAP ${ROOT}/firmware/boards/cathlab_f411/pinmap.json
+  STACK_ROOTS main,DMA2_Stream7_IRQHandler,USART1_IRQHandler,TIM3_IRQHandler
   FLASH_BUDGET 32768 RAM_BUDGET 8192)
 
 # the bench target: STM32F205 as qemu's netduino2 emulates it (Cortex-M3)
 cathlab_board(qemu_netduino2 FOLDER qemu_netduino2
   CPU -mcpu=cortex-m3 -mthumb
   SOURCES ${ROOT}/firmware/boards/qemu_netduino2/board.cpp
+  STACK_ROOTS main,USART1_IRQHandler,SysTick_Handler
   FLASH_BUDGET 65536 RAM_BUDGET 16384)

@@ -237,10 +237,15 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   const Expected exp = expand(segs, cpr);
   const std::size_t ticks = exp.inputs.size();
 
-  // zero, 1 kHz, the trajectory, start: in order, motion begins with the first streamed tick
+  // clear_status, zero, 1 kHz, the trajectory, start: in order, motion begins with the first
+  // streamed tick. clear_status first because bytes the host wrote while qemu was still starting
+  // reach a USART that is not enabled yet and are dropped (qemu's model does that, like a real
+  // UART before init): the partial frame is flagged COMMAND_REJECTED, correctly, before the
+  // test begins, and a host clears such stale flags once connected.
   {
     std::vector<std::uint8_t> burst;
     auto add = [&](const cathlab_rig_HostCommand& c) { auto f = framed(c); burst.insert(burst.end(), f.begin(), f.end()); };
+    add(cmd(cathlab_rig_HostCommand_clear_status_tag));
     auto z = cmd(cathlab_rig_HostCommand_zero_tag);
     z.body.zero.axis = cathlab_rig_Axis_AXIS_BOTH;
     add(z);
@@ -263,7 +268,10 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   std::size_t n4k = 0;
   const auto deadline = t_connected + std::chrono::seconds(25);
   std::mt19937 rng(9);
-  while (frames.size() < ticks && Clock::now() < deadline) {
+  // the rate change to 100 Hz lands after however many frames were in flight in the pty, so
+  // the stream is read until 30 frames at 100 Hz arrived (past the trajectory the counts hold)
+  std::size_t n100 = 0;
+  while ((frames.size() < ticks || n100 < 30) && Clock::now() < deadline) {
     const std::size_t before = frames.size();
     pump(100);
     const auto now = Clock::now();
@@ -273,6 +281,7 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
         t4k_last = now;
         ++n4k;
       }
+      if (frames[i].sample_period_us == 10000) ++n100;
     }
     ASSERT_EQ(qemu.exited(), -1) << "qemu ended mid-stream (fault -> semihosting exit)";
     if (!sent_4k && frames.size() >= kTo4k) { send(framed(rate(4000))); sent_4k = true; }
@@ -295,6 +304,7 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   qemu.stop();
   const double stream_s = std::chrono::duration<double>(Clock::now() - t_connected).count();
   ASSERT_GE(frames.size(), ticks) << "stream too slow: " << frames.size() << " of " << ticks << " frames in 25 s";
+  ASSERT_GE(n100, 30u) << "the 100 Hz phase did not arrive in 25 s";
 
   // 4. every frame
   cathlab::wire::SeqTracker seq;
@@ -302,36 +312,38 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   std::uint32_t period_prev = 0;
   bool saw_rejected = false;
   std::size_t cleared_at = 0;
-  for (std::size_t n = 0; n < ticks; ++n) {
+  for (std::size_t n = 0; n < frames.size(); ++n) {
     const auto& f = frames[n];
+    const std::size_t k = n < ticks ? n : ticks - 1;  // past the end the trajectory holds still
+    const bool in_traj = n < ticks;
     const auto ev = seq.on_frame(f.seq);
     ASSERT_TRUE(ev == cathlab::wire::SeqEvent::kFirst || ev == cathlab::wire::SeqEvent::kInOrder)
         << "seq gap/jump at frame " << n << ": seq " << f.seq;
     // counts: frame n shows the trajectory after tick n
-    if (f.insertion_counts != static_cast<std::int32_t>(exp.pos[0][n]) ||
-        f.twist_counts != static_cast<std::int32_t>(exp.pos[1][n])) {
+    if (f.insertion_counts != static_cast<std::int32_t>(exp.pos[0][k]) ||
+        f.twist_counts != static_cast<std::int32_t>(exp.pos[1][k])) {
       if (bad_counts++ < 5)
         ADD_FAILURE() << "frame " << n << ": counts " << f.insertion_counts << "/" << f.twist_counts << ", injected "
-                      << exp.pos[0][n] << "/" << exp.pos[1][n];
+                      << exp.pos[0][k] << "/" << exp.pos[1][k];
     }
     // index: latched counts, and the event bit exactly on the crossing tick
     for (int a = 0; a < 2; ++a) {
       const std::int32_t got_idx = a == 0 ? f.insertion_index_counts : f.twist_index_counts;
       const std::uint32_t bit = a == 0 ? cathlab_rig_InputBit_INPUT_INSERTION_INDEX : cathlab_rig_InputBit_INPUT_TWIST_INDEX;
-      if (got_idx != static_cast<std::int32_t>(exp.index[a][n]) || ((f.inputs & bit) != 0) != exp.index_event[a][n]) {
-        if (bad_index++ < 5) ADD_FAILURE() << "frame " << n << " axis " << a << ": index " << got_idx << " expected " << exp.index[a][n];
+      if (got_idx != static_cast<std::int32_t>(exp.index[a][k]) || ((f.inputs & bit) != 0) != (in_traj && exp.index_event[a][k])) {
+        if (bad_index++ < 5) ADD_FAILURE() << "frame " << n << " axis " << a << ": index " << got_idx << " expected " << exp.index[a][k];
       }
     }
     // pedals: the debounce window is at most 20 ticks (5 ms at 4 kHz); past it the level must
     // show, and a change never shows on its own first tick (>= 2 samples)
     const std::uint32_t pedals = f.inputs & (cathlab_rig_InputBit_INPUT_PEDAL_FLUORO | cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST);
     bool stable20 = n >= 20;
-    for (std::size_t k = n >= 20 ? n - 20 : 0; k <= n && stable20; ++k) stable20 = exp.inputs[k] == exp.inputs[n];
+    for (std::size_t j = k >= 20 ? k - 20 : 0; j <= k && stable20; ++j) stable20 = exp.inputs[j] == exp.inputs[k];
     const std::uint32_t pedals_before = n > 0 ? (frames[n - 1].inputs & 3u) : 0u;
-    const bool first_tick_of_change = n > 0 && exp.inputs[n] != exp.inputs[n - 1];
-    const bool too_early = first_tick_of_change && pedals == exp.inputs[n] && pedals_before != exp.inputs[n];
-    if ((stable20 && pedals != exp.inputs[n]) || too_early) {
-      if (bad_inputs++ < 5) ADD_FAILURE() << "frame " << n << ": pedals " << pedals << " expected " << exp.inputs[n];
+    const bool first_tick_of_change = n > 0 && in_traj && exp.inputs[k] != exp.inputs[k - 1];
+    const bool too_early = first_tick_of_change && pedals == exp.inputs[k] && pedals_before != exp.inputs[k];
+    if ((stable20 && pedals != exp.inputs[k]) || too_early) {
+      if (bad_inputs++ < 5) ADD_FAILURE() << "frame " << n << ": pedals " << pedals << " expected " << exp.inputs[k];
     }
     // time continuity: each frame is one programmed period after the previous one; a dropped
     // tick would show as a whole extra period. Tolerance 10 us: the real target's jitter budget.
@@ -369,12 +381,12 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   EXPECT_EQ(bad_index, 0u);
   EXPECT_EQ(bad_inputs, 0u);
   EXPECT_EQ(bad_time, 0u);
-  EXPECT_EQ(frames[ticks - 1].sample_period_us, 10000u);
+  EXPECT_EQ(frames.back().sample_period_us, 10000u);
 
   const double fps = n4k > 1 ? static_cast<double>(n4k - 1) / std::chrono::duration<double>(t4k_last - t4k_first).count() : 0.0;
   const double total_s = std::chrono::duration<double>(Clock::now() - t_begin).count();
-  std::printf("qemu bench: %zu frames checked; 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
+  std::printf("qemu bench: %zu frames checked (trajectory %zu ticks); 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
               "stream %.2f s, whole test %.2f s\n",
-              ticks, n4k, fps, stream_s, total_s);
+              frames.size(), ticks, n4k, fps, stream_s, total_s);
   RecordProperty("frames_per_s_4khz", static_cast<int>(fps));
 }
