@@ -1,7 +1,9 @@
-# firmware logic on the host, against a fake board (label firmware)
+# firmware logic on the host, against a fake board, and the real target's pin map (label firmware)
+find_package(nlohmann_json REQUIRED)
 cathlab_test(firmware_tests
-  counter_test.cpp debounce_test.cpp bench_encoder_test.cpp app_test.cpp fake_board.cpp
-  LIBS cathlab_fw_logic LABELS firmware)
+  counter_test.cpp debounce_test.cpp bench_encoder_test.cpp spsc_test.cpp app_test.cpp pinmap_test.cpp
+  fake_board.cpp
+  LIBS cathlab_fw_logic nlohmann_json::nlohmann_json LABELS firmware)
 cathlab_warnings(firmware_tests)
 
 # end-to-end bench test: the qemu image through a pty (needs the cross-built image and qemu)

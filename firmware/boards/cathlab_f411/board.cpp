@@ -30,19 +30,24 @@ constexpr std::uint8_t kPrioTick = 0x00, kPrioIndex = 0x00, kPrioUart = 0x20, kP
 // ---- gpio ----
 std::uint32_t port_base(const Pin& p) { return GPIOA + GPIO_STRIDE * p.port; }
 
-void pin_setup(const Pin& p, std::uint32_t mode, std::uint32_t pull) {
+void pin_setup(const Pin& p, std::uint32_t mode, std::uint32_t pull, std::uint32_t speed = 0) {
   const std::uint32_t b = port_base(p);
   const std::uint32_t s2 = 2u * p.num;
   reg(b + GPIO_MODER) = (reg(b + GPIO_MODER) & ~(3u << s2)) | (mode << s2);        // 00 in, 01 out, 10 af
   reg(b + GPIO_PUPDR) = (reg(b + GPIO_PUPDR) & ~(3u << s2)) | (pull << s2);        // 00 none, 01 up
-  reg(b + GPIO_OSPEEDR) = (reg(b + GPIO_OSPEEDR) & ~(3u << s2)) | (2u << s2);      // fast: 3 Mbaud edges
+  reg(b + GPIO_OSPEEDR) = (reg(b + GPIO_OSPEEDR) & ~(3u << s2)) | (speed << s2);   // 00 low .. 10 fast
   if (p.af >= 0) {
     const std::uint32_t afr = p.num < 8 ? GPIO_AFRL : GPIO_AFRH;
     const std::uint32_t s4 = 4u * (p.num % 8u);
     reg(b + afr) = (reg(b + afr) & ~(0xFu << s4)) | (static_cast<std::uint32_t>(p.af) << s4);
   }
 }
-constexpr std::uint32_t kIn = 0, kOut = 1, kAf = 2, kNoPull = 0, kPullUp = 1;
+constexpr std::uint32_t kIn = 0, kOut = 1, kAf = 2, kNoPull = 0, kPullUp = 1, kFast = 2;
+
+// the index handlers are EXTI0 and EXTI1, and EXTICR1 holds lines 0..3: the pin map must agree
+static_assert(pinmap::ENC_INS_Z.num == 0 && pinmap::ENC_TW_Z.num == 1, "index pins must be on EXTI lines 0 and 1");
+static_assert(pinmap::UART_TX.port == 0 && pinmap::UART_TX.num == 9 && pinmap::UART_RX.num == 10,
+              "USART1 with DMA2 stream 7 is wired for PA9/PA10");
 
 bool pin_low(const Pin& p) { return (reg(port_base(p) + GPIO_IDR) & (1u << p.num)) == 0; }
 void pin_write(const Pin& p, bool high) { reg(port_base(p) + GPIO_BSRR) = high ? (1u << p.num) : (1u << (p.num + 16)); }
@@ -154,13 +159,15 @@ extern "C" void board_early_init() {
   bool hse = false;
   for (std::uint32_t i = 0; i < 200000u && !hse; ++i) hse = (reg(RCC_CR) & (1u << 17)) != 0;
   const std::uint32_t m = hse ? pinmap::kPllM : 16u;   // 1 MHz PLL input either way
-  reg(RCC_PLLCFGR) = m | (pinmap::kPllN << 6) | (((pinmap::kPllP / 2u) - 1u) << 16) |
+  reg(RCC_PLLCFGR) = (reg(RCC_PLLCFGR) & 0xF0000000u) |  // reserved bits keep their reset value
+                     m | (pinmap::kPllN << 6) | (((pinmap::kPllP / 2u) - 1u) << 16) |
                      ((hse ? 1u : 0u) << 22) | (pinmap::kPllQ << 24);
   reg(RCC_CR) |= 1u << 24;                             // PLLON
   while ((reg(RCC_CR) & (1u << 25)) == 0) {
   }
   reg(FLASH_ACR) = pinmap::kFlashWaitStates | (1u << 8) | (1u << 9) | (1u << 10);  // 3 WS at 96 MHz, 3.3 V
-  reg(RCC_CFGR) = (4u << 10) | 2u;                     // AHB /1, APB1 /2 (48 MHz), APB2 /1, SW = PLL
+  reg(RCC_CFGR) = 4u << 10;                            // AHB /1, APB1 /2 (48 MHz), APB2 /1 first,
+  reg(RCC_CFGR) = (4u << 10) | 2u;                     // then SW = PLL
   while (((reg(RCC_CFGR) >> 2) & 3u) != 2u) {
   }
 }
@@ -174,6 +181,7 @@ void board_init() {
   reg(RCC_AHB1ENR) |= (1u << 0) | (1u << 1) | (1u << 2) | (1u << 7) | (1u << 22);  // GPIOA/B/C/H, DMA2
   reg(RCC_APB1ENR) |= (1u << 0) | (1u << 1) | (1u << 2) | (1u << 3);              // TIM2..TIM5
   reg(RCC_APB2ENR) |= (1u << 4) | (1u << 14);                                     // USART1, SYSCFG
+  cm::dsb();  // a peripheral needs a few cycles after its clock enable (STM32F411 errata sheet)
 
   using namespace pinmap;
   pin_setup(ENC_INS_A, kAf, kNoPull);
@@ -184,7 +192,7 @@ void board_init() {
   pin_setup(ENC_TW_Z, kIn, kNoPull);
   pin_setup(PEDAL_FLUORO, kIn, kPullUp);
   pin_setup(PEDAL_CONTRAST, kIn, kPullUp);
-  pin_setup(UART_TX, kAf, kNoPull);
+  pin_setup(UART_TX, kAf, kNoPull, kFast);  // 3 Mbaud edges
   pin_setup(UART_RX, kAf, kPullUp);
   pin_write(LED_STATUS, true);  // active low: off
   pin_setup(LED_STATUS, kOut, kNoPull);
