@@ -17,6 +17,11 @@ foreach(l ${lines})
     endif()
   endif()
 endforeach()
+execute_process(COMMAND ${SIZE} ${ELF} OUTPUT_VARIABLE berkeley OUTPUT_STRIP_TRAILING_WHITESPACE)
+string(REPLACE "\n" ";" berkeley "${berkeley}")
+foreach(l ${berkeley})
+  message(STATUS "${NAME}: ${l}")
+endforeach()
 message(STATUS "${NAME}: flash ${flash} B (budget ${FLASH_BUDGET}), RAM ${ram} B incl. stack (budget ${RAM_BUDGET})")
 
 # -fstack-usage: one .su per object, lines "file:line:col:function<TAB>bytes<TAB>static|dynamic"

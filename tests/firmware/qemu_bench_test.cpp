@@ -13,6 +13,7 @@
 // faults end qemu through semihosting. Prints the sustained frame rate at 4 kHz.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
@@ -312,6 +313,7 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   std::uint32_t period_prev = 0;
   bool saw_rejected = false;
   std::size_t cleared_at = 0;
+  long long max_dev_us = 0;  // largest |dt - period| seen
   for (std::size_t n = 0; n < frames.size(); ++n) {
     const auto& f = frames[n];
     const std::size_t k = n < ticks ? n : ticks - 1;  // past the end the trajectory holds still
@@ -349,6 +351,7 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
     // tick would show as a whole extra period. Tolerance 10 us: the real target's jitter budget.
     if (n > 0) {
       const std::int64_t dt = static_cast<std::int64_t>(f.t_us - frames[n - 1].t_us);
+      max_dev_us = std::max(max_dev_us, std::llabs(dt - static_cast<std::int64_t>(f.sample_period_us)));
       if (std::llabs(dt - static_cast<std::int64_t>(f.sample_period_us)) > 10) {
         if (bad_time++ < 5) ADD_FAILURE() << "frame " << n << ": dt " << dt << " us, period " << f.sample_period_us;
       }
@@ -386,7 +389,7 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   const double fps = n4k > 1 ? static_cast<double>(n4k - 1) / std::chrono::duration<double>(t4k_last - t4k_first).count() : 0.0;
   const double total_s = std::chrono::duration<double>(Clock::now() - t_begin).count();
   std::printf("qemu bench: %zu frames checked (trajectory %zu ticks); 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
-              "stream %.2f s, whole test %.2f s\n",
-              frames.size(), ticks, n4k, fps, stream_s, total_s);
+              "max |dt - period| %lld us; stream %.2f s, whole test %.2f s\n",
+              frames.size(), ticks, n4k, fps, max_dev_us, stream_s, total_s);
   RecordProperty("frames_per_s_4khz", static_cast<int>(fps));
 }
