@@ -279,6 +279,19 @@ TEST_F(AppTest, GarbageAndTruncatedCommandsNeverStopTheStream) {
   EXPECT_EQ(app_.rate_hz(), kDefaultRateHz);
 }
 
+TEST_F(AppTest, ClearStatusAfterGarbageInTheSameBatchClears) {
+  boot();
+  // a host connecting mid-boot: the tail of a frame, then its own delimiter, then clear_status,
+  // all read by one poll — the flag belongs before the clear in byte order
+  host_.send_bytes({0x05, 0x33, 0x17, 0x00});
+  host_.send(fake::cmd_clear());
+  app_.poll();
+  EXPECT_EQ(app_.commands_rejected(), 1u);
+  EXPECT_EQ(app_.status().bits(), 0u);
+  command(fake::cmd_start());
+  EXPECT_EQ(host_.drain().infos.at(0).status, 0u);
+}
+
 TEST_F(AppTest, BytesSplitAcrossPollsAssembleOneCommand) {
   boot();
   std::uint8_t buf[64];

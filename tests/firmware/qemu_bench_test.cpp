@@ -238,13 +238,14 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   const Expected exp = expand(segs, cpr);
   const std::size_t ticks = exp.inputs.size();
 
-  // clear_status, zero, 1 kHz, the trajectory, start: in order, motion begins with the first
-  // streamed tick. clear_status first because bytes the host wrote while qemu was still starting
-  // reach a USART that is not enabled yet and are dropped (qemu's model does that, like a real
-  // UART before init): the partial frame is flagged COMMAND_REJECTED, correctly, before the
-  // test begins, and a host clears such stale flags once connected.
+  // 0x00, clear_status, zero, 1 kHz, the trajectory, start: in order, motion begins with the
+  // first streamed tick. Bytes the host wrote while qemu was still starting reach a USART that is
+  // not enabled yet and are dropped (qemu's model does that, like a real UART before init), which
+  // can leave the device's deframer waiting for its first delimiter: the burst opens with one (an
+  // idle delimiter is not an error) so that clear_status is not swallowed by that resync, and
+  // clear_status then removes the COMMAND_REJECTED the partial frame correctly raised.
   {
-    std::vector<std::uint8_t> burst;
+    std::vector<std::uint8_t> burst = {0};
     auto add = [&](const cathlab_rig_HostCommand& c) { auto f = framed(c); burst.insert(burst.end(), f.begin(), f.end()); };
     add(cmd(cathlab_rig_HostCommand_clear_status_tag));
     auto z = cmd(cathlab_rig_HostCommand_zero_tag);

@@ -15,13 +15,19 @@ void App::handle_rx() {
     const std::size_t n = board_uart_read(buf, sizeof buf);
     if (n == 0) break;
     for (std::size_t i = 0; i < n; ++i) {
-      if (decoder_.push(buf[i])) handle_command(decoder_.message());
+      if (decoder_.push(buf[i])) {
+        handle_command(decoder_.message());
+        continue;
+      }
+      // a frame the decoder threw away (bad COBS, CRC, protobuf, no body, mid-frame start) is
+      // flagged in byte order, so a clear_status later in the same batch clears it
+      const std::uint32_t errors = decoder_.stats().errors();
+      if (errors != decoder_errors_seen_) {
+        status_.raise(Fault::kCommandRejected, errors - decoder_errors_seen_);
+        decoder_errors_seen_ = errors;
+      }
     }
   }
-  // frames the decoder threw away (bad COBS, CRC, protobuf, no body, mid-frame start)
-  const std::uint32_t errors = decoder_.stats().errors();
-  status_.raise(Fault::kCommandRejected, errors - decoder_errors_seen_);
-  decoder_errors_seen_ = errors;
 }
 
 void App::handle_command(const wire::HostCommand& cmd) {
