@@ -1,6 +1,9 @@
 # post-build report: flash and RAM of an image against its budget, and the worst stack users.
 # flash = .isr_vector + .text + .ARM.exidx + init arrays + .data (its load image);
 # RAM = .data + .bss + the reserved .stack section.
+if(NOT EXISTS ${ELF})
+  message(FATAL_ERROR "${NAME}: ${ELF} missing")
+endif()
 execute_process(COMMAND ${SIZE} -A ${ELF} OUTPUT_VARIABLE out)
 set(flash 0)
 set(ram 0)
@@ -50,6 +53,13 @@ foreach(e ${entries})
   string(REGEX REPLACE "^[0-9]+\\|" "" e "${e}")
   message(STATUS "  ${e}")
 endforeach()
+# the firmware allocates nothing: no heap may be linked in
+string(REGEX REPLACE "size$" "nm" NM "${SIZE}")
+execute_process(COMMAND ${NM} ${ELF} OUTPUT_VARIABLE syms)
+if(syms MATCHES "[ \t](malloc|_malloc_r|_sbrk|_Znwj|_Znaj)\n")
+  message(FATAL_ERROR "${NAME}: heap allocation linked in (${CMAKE_MATCH_1}); the firmware must not allocate")
+endif()
+message(STATUS "${NAME}: no heap (malloc/_sbrk/operator new not linked)")
 if(flash GREATER FLASH_BUDGET OR ram GREATER RAM_BUDGET)
   message(FATAL_ERROR "${NAME}: over budget (flash ${flash}/${FLASH_BUDGET} B, RAM ${ram}/${RAM_BUDGET} B)")
 endif()
