@@ -74,65 +74,69 @@ def mpn(manufacturer: str, part: str, alt: str = "") -> dict:
 # ---- symbols -------------------------------------------------------------------------------
 
 def sym_stm32f411ceu6() -> Symbol:
-    pw, pi, bd, ps = "power_in", "power_in", "bidirectional", "passive"
-    left = [("1", "VBAT", pw), ("24", "VDD", pw), ("36", "VDD", pw), ("48", "VDD", pw),
-            ("9", "VDDA/VREF+", pw), None, ("22", "VCAP_1", ps), None,
+    pw, bd, ps = "power_in", "bidirectional", "passive"
+    top = [("1", "VBAT", pw), ("24", "VDD", pw), ("36", "VDD", pw), ("48", "VDD", pw), None, ("9", "VDDA/VREF+", pw)]
+    bottom = [("23", "VSS", pw), ("35", "VSS", pw), ("47", "VSS", pw), ("49", "EP", pw), None, ("8", "VSSA/VREF-", pw)]
+    left = [None, None, None, None, ("22", "VCAP_1", ps), None,
             ("7", "NRST", bd), ("44", "BOOT0", "input"), None,
             ("5", "PH0-OSC_IN", ps), ("6", "PH1-OSC_OUT", ps), None,
-            ("3", "PC14-OSC32_IN", bd), ("4", "PC15-OSC32_OUT", bd), None,
-            ("23", "VSS", pi), ("35", "VSS", pi), ("47", "VSS", pi), ("8", "VSSA/VREF-", pi), ("49", "EP", pi)]
+            ("3", "PC14-OSC32_IN", bd), ("4", "PC15-OSC32_OUT", bd)]
     pa = [("10", "PA0"), ("11", "PA1"), ("12", "PA2"), ("13", "PA3"), ("14", "PA4"), ("15", "PA5"),
           ("16", "PA6"), ("17", "PA7"), ("29", "PA8"), ("30", "PA9"), ("31", "PA10"), ("32", "PA11"),
           ("33", "PA12"), ("34", "PA13"), ("37", "PA14"), ("38", "PA15")]
     pb = [("18", "PB0"), ("19", "PB1"), ("20", "PB2"), ("39", "PB3"), ("40", "PB4"), ("41", "PB5"),
           ("42", "PB6"), ("43", "PB7"), ("45", "PB8"), ("46", "PB9"), ("21", "PB10"), ("25", "PB12"),
           ("26", "PB13"), ("27", "PB14"), ("28", "PB15")]
-    right = [(n, m, bd) for n, m in pa] + [None] + [(n, m, bd) for n, m in pb] + [None, ("2", "PC13", bd)]
+    right = [None, None, None, None] + [(n, m, bd) for n, m in pa] + [None] + [(n, m, bd) for n, m in pb] + \
+        [None, ("2", "PC13", bd)]
     return ic("STM32F411CEU6", "U", left, right, "ARM Cortex-M4 MCU, 512 KB flash, 128 KB RAM, 100 MHz, UFQFPN48",
-              width=30.48)
+              top=top, bottom=bottom, width=30.48)
 
 
 def sym_cp2102n() -> Symbol:
-    left = [("8", "VBUS", "input"), ("7", "VREGIN", "power_in"), ("6", "VDD", "power_out"),
-            ("5", "VIO", "power_in"), None, ("9", "RSTb", "bidirectional"), None,
-            ("3", "D+", "bidirectional"), ("4", "D-", "bidirectional"), None,
-            ("2", "GND", "power_in"), ("25", "EP", "power_in")]
-    right = [("21", "TXD", "output"), ("20", "RXD", "input"), ("19", "RTS", "output"), ("18", "CTS", "input"),
-             ("23", "DTR", "output"), ("22", "DSR", "input"), ("24", "DCD", "input"), ("1", "RI/CLK", "input"),
-             None, ("14", "GPIO.0/TXT", "bidirectional"), ("13", "GPIO.1/RXT", "bidirectional"),
-             ("12", "GPIO.2/RS485", "bidirectional"), ("11", "GPIO.3/WAKEUP", "bidirectional"), None,
-             ("17", "SUSPEND", "output"), ("15", "SUSPENDb", "output"), ("10", "NC", "no_connect"),
-             ("16", "NC", "no_connect")]
+    left = [None, None, None, ("8", "VBUS", "input"), None, ("9", "RSTb", "bidirectional"), None,
+            ("3", "D+", "bidirectional"), ("4", "D-", "bidirectional")]
+    top = [("7", "VREGIN", "power_in"), None, None, None, ("6", "VDD", "power_out"), ("5", "VIO", "power_in")]
+    bottom = [("2", "GND", "power_in"), ("25", "EP", "power_in")]
+    right = [None, None, None, ("21", "TXD", "output"), ("20", "RXD", "input"), ("19", "RTS", "output"),
+             ("18", "CTS", "input"), ("23", "DTR", "output"), ("22", "DSR", "input"), ("24", "DCD", "input"),
+             ("1", "RI/CLK", "input"), None, ("14", "GPIO.0/TXT", "bidirectional"),
+             ("13", "GPIO.1/RXT", "bidirectional"), ("12", "GPIO.2/RS485", "bidirectional"),
+             ("11", "GPIO.3/WAKEUP", "bidirectional"), None, ("17", "SUSPEND", "output"),
+             ("15", "SUSPENDb", "output"), ("10", "NC", "no_connect"), ("16", "NC", "no_connect")]
     return ic("CP2102N-A02-GQFN24", "U", left, right, "USB 2.0 full-speed to UART bridge, 3 Mbaud, QFN24",
-              width=25.4)
+              top=top, bottom=bottom, width=25.4)
 
 
 def sym_usb_c() -> Symbol:
     p = "passive"
-    right = [("A4", "VBUS", p), ("A9", "VBUS", p), ("B4", "VBUS", p), ("B9", "VBUS", p), None,
-             ("A5", "CC1", p), ("B5", "CC2", p), None,
+    right = [None, None, ("A5", "CC1", p), ("B5", "CC2", p), None,
              ("A6", "D+", p), ("B6", "D+", p), ("A7", "D-", p), ("B7", "D-", p), None,
-             ("A8", "SBU1", p), ("B8", "SBU2", p), None,
-             ("A1", "GND", p), ("A12", "GND", p), ("B1", "GND", p), ("B12", "GND", p), ("S1", "SHIELD", p)]
-    return ic("USB_C_Receptacle_USB2.0_16P", "J", [], right, "USB 2.0 type-C receptacle, 16 pins", width=15.24)
+             ("A8", "SBU1", p), ("B8", "SBU2", p), None, ("S1", "SHIELD", p), None, None]
+    top = [("A4", "VBUS", p), ("A9", "VBUS", p), ("B4", "VBUS", p), ("B9", "VBUS", p)]
+    bottom = [("A1", "GND", p), ("A12", "GND", p), ("B1", "GND", p), ("B12", "GND", p)]
+    return ic("USB_C_Receptacle_USB2.0_16P", "J", [], right, "USB 2.0 type-C receptacle, 16 pins",
+              top=top, bottom=bottom, width=15.24)
 
 
 def sym_usblc6() -> Symbol:
     p = "passive"
-    return ic("USBLC6-2SC6", "U", [("1", "I/O1", p), ("3", "I/O2", p)], [("6", "I/O1", p), ("4", "I/O2", p)],
+    return ic("USBLC6-2SC6", "U", [None, ("1", "I/O1", p), ("3", "I/O2", p), None],
+              [None, ("6", "I/O1", p), ("4", "I/O2", p), None],
               "2-line ESD protection for high-speed lines, SOT-23-6", top=[("5", "VBUS", p)],
               bottom=[("2", "GND", p)], width=12.7)
 
 
 def sym_ldo() -> Symbol:
-    return ic("AP2112K-3.3", "U", [("1", "VIN", "power_in"), ("3", "EN", "input")],
-              [("5", "VOUT", "power_out"), ("4", "NC", "no_connect")],
-              "600 mA 3.3 V LDO regulator, SOT-23-5", bottom=[("2", "GND", "power_in")], width=12.7)
+    return ic("AP2112K-3.3", "U", [None, None, None], [None, ("4", "NC", "no_connect"), None],
+              "600 mA 3.3 V LDO regulator, SOT-23-5",
+              top=[("1", "VIN", "power_in"), ("3", "EN", "input"), None, ("5", "VOUT", "power_out")],
+              bottom=[("2", "GND", "power_in")], width=15.24)
 
 
 def sym_lvc3g17() -> Symbol:
-    return ic("74LVC3G17", "U", [("1", "1A", "input"), ("3", "2A", "input"), ("6", "3A", "input")],
-              [("7", "1Y", "output"), ("5", "2Y", "output"), ("2", "3Y", "output")],
+    return ic("74LVC3G17", "U", [None, ("1", "1A", "input"), ("3", "2A", "input"), ("6", "3A", "input"), None],
+              [None, ("7", "1Y", "output"), ("5", "2Y", "output"), ("2", "3Y", "output"), None],
               "triple Schmitt-trigger buffer, 5 V tolerant inputs, VSSOP-8",
               top=[("8", "VCC", "power_in")], bottom=[("4", "GND", "power_in")], width=12.7)
 
@@ -141,19 +145,24 @@ def sym_crystal_4pin() -> Symbol:
     p = "passive"
     s = ic("Crystal_GND24", "Y", [("1", "1", p)], [("3", "3", p)], "crystal, 4-pad SMD, pads 2 and 4 to case",
            bottom=[("2", "2", p), ("4", "4", p)], width=7.62)
+    s.show_pin_names = False
     return s
 
 
-def sym_conn(name: str, names: list[str], description: str) -> Symbol:
+def sym_conn(name: str, signals: list[str], description: str, top=None, bottom=None) -> Symbol:
+    """a connector: signal pins on the right; supply pins (number, name) on top / bottom."""
     p = "passive"
-    return ic(name, "J", [], [(str(i + 1), n, p) for i, n in enumerate(names)], description, width=7.62)
+    return ic(name, "J", [], [None] + [(n, nm, p) for n, nm in signals] + [None], description,
+              top=[(n, nm, p) for n, nm in (top or [])], bottom=[(n, nm, p) for n, nm in (bottom or [])],
+              width=10.16)
 
 
 def sym_swd() -> Symbol:
     p = "passive"
-    left = [("1", "VTref", p), ("3", "GND", p), ("5", "GND", p), ("7", "KEY", p), ("9", "GNDDetect", p)]
-    right = [("2", "SWDIO", p), ("4", "SWCLK", p), ("6", "SWO", p), ("8", "NC/TDI", p), ("10", "nRESET", p)]
+    left = [None, None, ("7", "KEY", p), ("8", "NC/TDI", p), None, None, None]
+    right = [None, None, ("2", "SWDIO", p), ("4", "SWCLK", p), ("6", "SWO", p), ("10", "nRESET", p), None, None]
     return ic("Conn_ARM_SWD_2x05_1.27mm", "J", left, right, "10-pin Cortex debug connector, 1.27 mm pitch",
+              top=[("1", "VTref", p)], bottom=[("3", "GND", p), ("5", "GND", p), ("9", "GNDDetect", p)],
               width=15.24)
 
 
@@ -252,9 +261,9 @@ def build() -> Sheet:
     s.add(ref("D"), LED, 149.86, y, {"2": "LED_PWR", "1": "GND"}, "red", FP_LED,
           **mpn("Kingbright", "APT1608EC", "Wurth 150060RS75000"))
     # supplies fed through passive parts (connector, polyfuse) need a flag for ERC
-    s.flag("VBUS", 162.56, 96.52)
-    s.flag("+5V", 170.18, 96.52)
-    s.flag("GND", 177.8, 96.52)
+    s.flag("VBUS", 160.02, 96.52)
+    s.flag("+5V", 172.72, 96.52)
+    s.flag("GND", 185.42, 96.52)
 
     # ---------------- USB-UART bridge (top middle)
     s.text("USB-UART bridge (bus powered, VIO = own 3.45 V VDD; UART crossed to USART1)", 200.66, 20.32, 3)
@@ -267,14 +276,14 @@ def build() -> Sheet:
           **mpn("Silicon Labs", "CP2102N-A02-GQFN24", "FTDI FT231XQ-R (QFN-20, needs a board revision)"),
           Role="usb-uart")
     y = 111.76
-    cap(203.2, y, "+5V", "GND", "1u", "GRM188R61E105KA12D")
+    cap(200.66, y, "+5V", "GND", "1u", "GRM188R61E105KA12D")
     cap(210.82, y, "+5V", "GND", *C100N)
-    cap(218.44, y, "+VDD_BR", "GND", "1u", "GRM188R61E105KA12D")
-    cap(226.06, y, "+VDD_BR", "GND", *C100N)
-    res(233.68, y, "+VDD_BR", "BR_RSTN", "4.7k", "RC0603FR-074K7L")
+    cap(223.52, y, "+VDD_BR", "GND", "1u", "GRM188R61E105KA12D")
+    cap(236.22, y, "+VDD_BR", "GND", *C100N)
+    res(248.92, y, "+VDD_BR", "BR_RSTN", "4.7k", "RC0603FR-074K7L")
     # vbus sense divider: 5 V -> 3.4 V, inside VIO + 0.3 V whatever the power-up order
-    res(241.3, y, "VBUS", "BR_VBUS_SENSE", "22.1k", "RC0603FR-0722K1L")
-    res(248.92, y, "BR_VBUS_SENSE", "GND", "47.5k", "RC0603FR-0747K5L")
+    res(261.62, y, "VBUS", "BR_VBUS_SENSE", "22.1k", "RC0603FR-0722K1L")
+    res(271.78, y, "BR_VBUS_SENSE", "GND", "47.5k", "RC0603FR-0747K5L")
 
     # ---------------- MCU (bottom left)
     s.text("MCU: STM32F411CEU6, 25 MHz HSE, SWD, reset, BOOT0 (ROM bootloader on USART1)", 15.24, 165.1, 3)
@@ -296,34 +305,34 @@ def build() -> Sheet:
     x = 30.48
     for val in (C100N, C100N, C100N, C100N, ("4.7u", "GRM188R61A475KE15D")):
         cap(x, y, "+3V3", "GND", *val)
-        x += 7.62
+        x += 10.16
     cap(x, y, "VCAP1", "GND", "4.7u", "GRM188R61A475KE15D", alt="X5R/X7R, ESR < 1 ohm (DS10314)")
-    x += 10.16
+    x += 15.24
     s.add(ref("FB"), FB, x, y, {"1": "+3V3", "2": "+3V3A"}, "220R@100MHz", FP_FB,
           **mpn("Murata", "BLM18PG221SN1D", "TDK MPZ1608S221ATA00"))
-    x += 7.62
+    x += 17.78
     cap(x, y, "+3V3A", "GND", "1u", "GRM188R61E105KA12D")
-    x += 7.62
+    x += 10.16
     cap(x, y, "+3V3A", "GND", *C100N)
-    x += 7.62
+    x += 15.24
     s.flag("+3V3A", x, y - 10.16)
     # hse: CL = 18 pF crystal, C1 = C2 = 2 (CL - Cstray ~ 5 pF) = 26 -> 27 pF (AN2867)
     y2 = 373.38
-    s.add("Y1", sym_crystal_4pin(), 45.72, y2, {"1": "HSE_IN", "3": "HSE_OUT", "2": "GND", "4": "GND"},
+    s.add("Y1", sym_crystal_4pin(), 40.64, y2, {"1": "HSE_IN", "3": "HSE_OUT", "2": "GND", "4": "GND"},
           "25MHz", "Crystal:Crystal_SMD_3225-4Pin_3.2x2.5mm",
           **mpn("Abracon", "ABM8-25.000MHZ-B2-T", "Epson FA-238 25 MHz CL 18 pF"), Role="hse")
-    cap(71.12, y2, "HSE_IN", "GND", "27p C0G", "GRM1885C1H270JA01D", alt="any 0603 C0G 50 V")
+    cap(66.04, y2, "HSE_IN", "GND", "27p C0G", "GRM1885C1H270JA01D", alt="any 0603 C0G 50 V")
     cap(78.74, y2, "HSE_OUT", "GND", "27p C0G", "GRM1885C1H270JA01D", alt="any 0603 C0G 50 V")
-    cap(91.44, y2, "NRST", "GND", *C100N)
-    s.add(ref("SW"), SW, 99.06, y2, {"1": "NRST", "2": "GND"}, "RESET", FP_SW,
+    cap(93.98, y2, "NRST", "GND", *C100N)
+    s.add(ref("SW"), SW, 104.14, y2, {"1": "NRST", "2": "GND"}, "RESET", FP_SW,
           **mpn("E-Switch", "TL3342F160QG", "Panasonic EVQ-P7A01P"))
-    res(111.76, y2, "BOOT0", "GND", "10k", "RC0603FR-0710KL")
-    s.add(ref("SW"), SW, 119.38, y2, {"1": "+3V3", "2": "BOOT0"}, "BOOT0", FP_SW,
+    res(119.38, y2, "BOOT0", "GND", "10k", "RC0603FR-0710KL")
+    s.add(ref("SW"), SW, 129.54, y2, {"1": "+3V3", "2": "BOOT0"}, "BOOT0", FP_SW,
           **mpn("E-Switch", "TL3342F160QG", "Panasonic EVQ-P7A01P"))
     # status led: 3.3 V -> led -> 1 k -> PC13 (sink; PC13 may only sink 3 mA, led current 1.3 mA)
-    s.add(ref("D"), LED, 134.62, y2, {"2": "+3V3", "1": "LED_STATUS_K"}, "green", FP_LED,
+    s.add(ref("D"), LED, 144.78, y2, {"2": "+3V3", "1": "LED_STATUS_K"}, "green", FP_LED,
           **mpn("Kingbright", "APT1608SGC", "Wurth 150060GS75000"), Role="led.status")
-    res(142.24, y2, "LED_STATUS_K", "LED_STATUS", "1k", "RC0603FR-071KL")
+    res(154.94, y2, "LED_STATUS_K", "LED_STATUS", "1k", "RC0603FR-071KL")
     s.add("J2", sym_swd(), 205.74, 238.76,
           {"1": "+3V3", "3": "GND", "5": "GND", "7": None, "9": "GND",
            "2": "SWDIO", "4": "SWCLK", "6": None, "8": None, "10": "NRST"},
@@ -337,9 +346,9 @@ def build() -> Sheet:
     y = 393.7
     s.add(ref("F"), F, 299.72, y, {"1": "+5V", "2": "+5V_ENC"}, "200mA", FP_FUSE,
           **mpn("Bourns", "MF-MSMF020-2", "Littelfuse 1812L020PR"))
-    cap(309.88, y, "+5V_ENC", "GND", "10u", "GRM21BR61A106KE19L", FP_C0805, "any 0805 X5R 10 V")
-    cap(317.5, y, "+5V_ENC", "GND", *C100N)
-    s.flag("+5V_ENC", 327.66, y - 10.16)
+    cap(312.42, y, "+5V_ENC", "GND", "10u", "GRM21BR61A106KE19L", FP_C0805, "any 0805 X5R 10 V")
+    cap(325.12, y, "+5V_ENC", "GND", *C100N)
+    s.flag("+5V_ENC", 337.82, y - 10.16)
 
     # ---------------- pedals (top right)
     s.text("Foot pedals (switch to GND), active low", 429.26, 20.32, 3)
@@ -350,7 +359,8 @@ def build() -> Sheet:
 
 def encoder_port(jref, tag, role, y0, s, ref, res, cap, TVS, C100N):
     """5-pin encoder port + triple schmitt buffer; y0 is the top of the block."""
-    conn = sym_conn("Conn_Encoder_1x05", ["+5V", "GND", "A", "B", "Z"], "encoder port: +5V, GND, A, B, Z")
+    conn = sym_conn("Conn_Encoder_1x05", [("3", "A"), ("4", "B"), ("5", "Z")], "encoder port: +5V, GND, A, B, Z",
+                    top=[("1", "+5V")], bottom=[("2", "GND")])
     s.add(jref, conn, 304.8, y0 + 27.94,
           {"1": "+5V_ENC", "2": "GND", "3": f"ENC_{tag}_A_RAW", "4": f"ENC_{tag}_B_RAW", "5": f"ENC_{tag}_Z_RAW"},
           f"ENC_{tag}", "Connector_JST:JST_XH_B5B-XH-A_1x05_P2.50mm_Vertical",
@@ -365,24 +375,25 @@ def encoder_port(jref, tag, role, y0, s, ref, res, cap, TVS, C100N):
     y = y0 + 27.94
     for ch in ("A", "B", "Z"):
         raw, filt = f"ENC_{tag}_{ch}_RAW", f"ENC_{tag}_{ch}_F"
-        s.add(ref("D"), TVS, x, y, {"1": raw, "2": "GND"}, "PESD5V0S1BA", FP_TVS,
+        s.add(ref("D"), TVS, x, y, {"1": raw, "2": "GND"}, "TVS 5V", FP_TVS,
               **mpn("Nexperia", "PESD5V0S1BA,115", "onsemi ESD5Z5.0T1G (SOD-523)"))
-        res(x + 7.62, y, "+5V_ENC", raw, "2.2k", "RC0603FR-072K2L")
-        res(x + 15.24, y, raw, filt, "1k", "RC0603FR-071KL")
-        cap(x + 22.86, y, filt, "GND", "100p C0G", "GRM1885C1H101JA01D", alt="any 0603 C0G 50 V")
-        x += 35.56
+        res(x + 10.16, y, "+5V_ENC", raw, "2.2k", "RC0603FR-072K2L")
+        res(x + 20.32, y, raw, filt, "1k", "RC0603FR-071KL")
+        cap(x + 30.48, y, filt, "GND", "100p C0G", "GRM1885C1H101JA01D", alt="any 0603 C0G 50 V")
+        x += 45.72
     cap(474.98, y0 + 58.42, "+3V3", "GND", *C100N)
 
 
 def pedal_port(jref, tag, x0, s, ref, res, cap, TVS):
-    conn = sym_conn("Conn_Pedal_1x02", ["SIG", "GND"], "foot pedal port: switch between SIG and GND")
+    conn = sym_conn("Conn_Pedal_1x02", [("1", "SIG")], "foot pedal port: switch between SIG and GND",
+                    bottom=[("2", "GND")])
     s.add(jref, conn, x0, 50.8, {"1": f"PEDAL_{tag}_RAW", "2": "GND"}, f"PEDAL_{tag}",
           "Connector_JST:JST_XH_B2B-XH-A_1x02_P2.50mm_Vertical",
           **mpn("JST", "B2B-XH-A(LF)(SN)", "Molex 22-23-2021 (KK 254, other footprint)"),
           Role=f"pedal.{tag.lower()}")
     y = 88.9
     x = x0
-    s.add(ref("D"), TVS, x, y, {"1": f"PEDAL_{tag}_RAW", "2": "GND"}, "PESD5V0S1BA", FP_TVS,
+    s.add(ref("D"), TVS, x, y, {"1": f"PEDAL_{tag}_RAW", "2": "GND"}, "TVS 5V", FP_TVS,
           **mpn("Nexperia", "PESD5V0S1BA,115", "onsemi ESD5Z5.0T1G (SOD-523)"))
     res(x + 10.16, y, f"PEDAL_{tag}_RAW", f"PEDAL_{tag}", "1k", "RC0603FR-071KL")
     res(x + 20.32, y, "+3V3", f"PEDAL_{tag}", "10k", "RC0603FR-0710KL")

@@ -174,8 +174,13 @@ def ic(name: str, ref: str, left: list, right: list, description: str = "", top:
             x += 2.54
     row(top, ytop + 2.54, 270)
     row(bottom, ybot - 2.54, 90)
+    if top or bottom:
+        # top/bottom pins take the corners' space above and below the body: name the part at the right
+        ref_at, value_at = (half_w + 1.27, ytop + 1.27, 0), (half_w + 1.27, ybot - 1.27, 0)
+    else:
+        ref_at, value_at = (-half_w, ytop + 1.27, 0), (-half_w, ybot - 1.27, 0)
     s = Symbol(name, ref, pins, [rect(-half_w, ytop, half_w, ybot)], description,
-               ref_at=(-half_w, ytop + 1.27, 0), value_at=(-half_w, ybot - 1.27, 0))
+               ref_at=ref_at, value_at=value_at)
     return s
 
 
@@ -280,14 +285,21 @@ class Sheet:
         return self._instance(ref, self.symbols[net], x, y, angle, net, "", {}, key, value_visible=True)
 
     def flag(self, net: str, x: float, y: float):
-        """a PWR_FLAG on a short stub, for supply nets fed through passive parts."""
+        """a PWR_FLAG beside a port of a supply net fed through passive parts (connector, fuse)."""
         self.use(pwr_flag())
         self.pwr_count += 1
         ref = f"#FLG{self.pwr_count:03d}"
         key = f"flag/{net}"
-        self.items.append(self._instance(ref, self.symbols["PWR_FLAG"], x, y, 0, "PWR_FLAG", "", {}, key))
-        self.items.append(self._wire(x, y, x, y + STUB, key))
-        self.items.append(self._net_end(net, x, y + STUB, 0, 1, key))
+        if self.power_nets[net]:
+            # ground: flag pointing up at (x, y), port below
+            self.items.append(self._instance(ref, self.symbols["PWR_FLAG"], x, y, 0, "PWR_FLAG", "", {}, key))
+            self.items.append(self._wire(x, y, x, y + STUB, key))
+            self.items.append(self._net_end(net, x, y + STUB, 0, 1, key))
+        else:
+            # rail: port pointing up at (x, y), flag hanging below
+            self.items.append(self._net_end(net, x, y, 0, -1, key))
+            self.items.append(self._wire(x, y, x, y + STUB, key))
+            self.items.append(self._instance(ref, self.symbols["PWR_FLAG"], x, y + STUB, 180, "PWR_FLAG", "", {}, key))
 
     def _wire(self, x0, y0, x1, y1, key) -> str:
         return (f"(wire (pts (xy {f(x0)} {f(y0)}) (xy {f(x1)} {f(y1)})) (stroke (width 0) (type default)) "
@@ -329,6 +341,7 @@ class Sheet:
 
     def _emit_placed(self, pl: Placed) -> list[str]:
         items = [self._instance(pl.ref, pl.sym, pl.x, pl.y, pl.rot, pl.value, pl.footprint, pl.fields, pl.ref)]
+        ends = []                          # (net, stub end x, y, dx, dy, key) of wired pins
         for p in pl.sym.pins:
             net = pl.nets[p.number]
             px, py = rot(p.x, p.y, pl.rot)
@@ -343,8 +356,32 @@ class Sheet:
             a = math.radians(p.angle + pl.rot)
             ox, oy = -round(math.cos(a)), -round(math.sin(a))
             dx, dy = ox, -oy               # to sheet coordinates (y down)
+            if net in self.power_nets and dx != 0:
+                # supply ports sit on top/bottom pins only, so that their text never collides
+                raise ValueError(f"{key}: supply {net} on a side pin of {pl.sym.name}; move the pin to the top or bottom")
             ex, ey = sx + dx * STUB, sy + dy * STUB
             items.append(self._wire(sx, sy, ex, ey, key))
+            ends.append((net, ex, ey, dx, dy, key))
+        # neighbouring top/bottom pins on one supply share a single port: chain their stub ends
+        done = set()
+        for i, (net, ex, ey, dx, dy, key) in enumerate(ends):
+            if i in done:
+                continue
+            if net in self.power_nets:
+                group = [i]
+                for j in range(i + 1, len(ends)):
+                    n2, x2, y2, dx2, dy2, _ = ends[j]
+                    px_, py_ = ends[group[-1]][1], ends[group[-1]][2]
+                    if n2 == net and (dx2, dy2) == (dx, dy) and y2 == py_ and abs(abs(x2 - px_) - 2.54) < 1e-6:
+                        group.append(j)
+                    else:
+                        break
+                for a_, b_ in zip(group, group[1:]):
+                    items.append(self._wire(ends[a_][1], ends[a_][2], ends[b_][1], ends[b_][2], ends[b_][5] + "/chain"))
+                    if b_ != group[-1]:
+                        items.append(f"(junction (at {f(ends[b_][1])} {f(ends[b_][2])}) (diameter 0) (color 0 0 0 0) "
+                                     f"(uuid {q(uid(self.project, 'junction', ends[b_][5]))}))")
+                done.update(group)
             items.append(self._net_end(net, ex, ey, dx, dy, key))
         return items
 
