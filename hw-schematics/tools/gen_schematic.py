@@ -11,7 +11,7 @@ design note
 -----------
 The board: USB-C (5 V, 500 mA polyfuse) -> CP2102N USB-UART bridge (bus powered, own 3.45 V VDD)
 -> USART1 of an STM32F411CEU6 (UFQFPN48, 25 MHz HSE, 100 MHz core) powered by a 3.3 V LDO.
-Two 5-pin encoder ports (5 V supply through a 200 mA polyfuse, A/B/Z) reach the MCU's timer
+Two 5-pin encoder ports (5 V supply through a 300 mA polyfuse, A/B/Z) reach the MCU's timer
 inputs through 2.2 k pull-ups to the encoder supply (open-collector encoders), 1 k series
 resistors + 100 pF (RC = 100 ns: passes > 1 MHz count rates, stops ESD edges), a TVS per line,
 and a 74LVC3G17 Schmitt buffer on 3.3 V whose inputs tolerate 5.5 V - the level shift from 5 V
@@ -344,8 +344,8 @@ def build() -> Sheet:
     encoder_port("J3", "INS", "insertion", 175.26, s, ref, res, cap, TVS, C100N)
     encoder_port("J4", "TW", "twist", 284.48, s, ref, res, cap, TVS, C100N)
     y = 393.7
-    s.add(ref("F"), F, 299.72, y, {"1": "+5V", "2": "+5V_ENC"}, "200mA", FP_FUSE,
-          **mpn("Bourns", "MF-MSMF020-2", "Littelfuse 1812L020PR"))
+    s.add(ref("F"), F, 299.72, y, {"1": "+5V", "2": "+5V_ENC"}, "300mA", FP_FUSE,
+          **mpn("Bourns", "MF-MSMF030-2", "any 1812 PTC, I_hold 0.3 A, >= 6 V"))
     cap(312.42, y, "+5V_ENC", "GND", "10u", "GRM21BR61A106KE19L", FP_C0805, "any 0805 X5R 10 V")
     cap(325.12, y, "+5V_ENC", "GND", *C100N)
     s.flag("+5V_ENC", 337.82, y - 10.16)

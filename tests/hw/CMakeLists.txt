@@ -32,3 +32,7 @@ set_tests_properties(hw_netlist_vs_pinmap hw_checker_catches_faults PROPERTIES S
 if(NOT EXISTS ${CATHLAB_HW_PINMAP})
   message(WARNING "tests/hw: no firmware pin map at ${CATHLAB_HW_PINMAP}; the netlist check will be skipped")
 endif()
+add_test(NAME hw_docs_consistent
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_docs.py
+                 ${PROJECT_SOURCE_DIR}/hw-schematics ${CATHLAB_HW_PINMAP})
+set_tests_properties(hw_docs_consistent PROPERTIES LABELS hw TIMEOUT 60 SKIP_RETURN_CODE 77)
