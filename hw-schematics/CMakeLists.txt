@@ -32,7 +32,9 @@ set(BOM_LABELS "Refs,Value,Footprint,Manufacturer,MPN,Alternative,Qty")
 add_custom_command(
   OUTPUT ${HW_OUT}/erc.rpt
   COMMAND ${CMAKE_COMMAND} -E make_directory ${HW_OUT}/home
-  COMMAND ${HW_ENV} ${KICAD_CLI} sch erc --severity-all --exit-code-violations -o ${HW_OUT}/erc.rpt ${HW_SCH}
+  # report to a temporary name first: a failing erc must not leave an up-to-date erc.rpt behind
+  COMMAND ${HW_ENV} ${KICAD_CLI} sch erc --severity-all --exit-code-violations -o ${HW_OUT}/erc.rpt.tmp ${HW_SCH}
+  COMMAND ${CMAKE_COMMAND} -E rename ${HW_OUT}/erc.rpt.tmp ${HW_OUT}/erc.rpt
   DEPENDS ${HW_INPUTS}
   COMMENT "kicad-cli: ERC of cathlab-controller"
   VERBATIM)
