@@ -23,7 +23,8 @@ What is checked
    polarity matches `active`; SWDIO/SWCLK reach the SWD header; OSC_IN/OUT reach the crystal,
    whose value is the pin map's hse_hz; no path reaches any other connector, IC or MCU pin;
  * every MCU GPIO that the schematic wires to something is in the pin map;
- * the UART baud rate is within the bridge's limit.
+ * the UART baud rate is within the bridge's limit;
+ * every part has a manufacturer, a part number and a footprint (the BOM is orderable).
 
 --self-test breaks the pin map and the netlist in known ways (swapped UART, encoder on a
 non-timer pin, wrong channel, unwired pin, shorted lines, missing buffer, ...) and requires that
@@ -443,6 +444,15 @@ def check(nl: Netlist, pm: dict) -> tuple[list[str], list[str]]:
         if ends or pulls:
             errors.append(f"{pin}: wired in the schematic (net {net}) but not in the pin map")
     ok("unmapped MCU GPIOs are unconnected")
+
+    # -- every part can be ordered and placed: manufacturer, part number, footprint
+    for ref, c in sorted(nl.comps.items()):
+        missing = [k for k in ("Manufacturer", "MPN") if not c["fields"].get(k)]
+        if not c["footprint"]:
+            missing.append("Footprint")
+        if missing:
+            errors.append(f"{ref} ({c['value']}): no {', '.join(missing)} for the BOM")
+    ok(f"BOM: {len(nl.comps)} parts with manufacturer, MPN and footprint")
     return errors, passed
 
 
@@ -592,6 +602,10 @@ def self_test(nl0: Netlist, pm0: dict) -> int:
                             for r, p, f, t in nodes]
         nl.pin_net = {(r, p): net for net, nodes in nl.nets.items() for r, p, _, _ in nodes}
     nl_case("mcu symbol pin numbers swapped", "Table 8", wrong_symbol_pin)
+
+    def no_mpn(nl):
+        nl.comps["C1"]["fields"]["MPN"] = ""
+    nl_case("a part without a part number", "C1", no_mpn)
 
     errs, _ = check(nl0, pm0)
     failed = 0
