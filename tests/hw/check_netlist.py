@@ -445,6 +445,10 @@ def check(nl: Netlist, pm: dict) -> tuple[list[str], list[str]]:
             errors.append(f"{pin}: wired in the schematic (net {net}) but not in the pin map")
     ok("unmapped MCU GPIOs are unconnected")
 
+    # -- board rules the firmware relies on without naming them
+    errors.extend(board_rules(nl, mcu, bridge))
+    ok("board: supplies, USB data pair, encoder/pedal ports, reset and BOOT0")
+
     # -- every part can be ordered and placed: manufacturer, part number, footprint
     for ref, c in sorted(nl.comps.items()):
         missing = [k for k in ("Manufacturer", "MPN") if not c["fields"].get(k)]
@@ -454,6 +458,54 @@ def check(nl: Netlist, pm: dict) -> tuple[list[str], list[str]]:
             errors.append(f"{ref} ({c['value']}): no {', '.join(missing)} for the BOM")
     ok(f"BOM: {len(nl.comps)} parts with manufacturer, MPN and footprint")
     return errors, passed
+
+
+def board_rules(nl: Netlist, mcu: str, bridge) -> list[str]:
+    errors = []
+    pins = nl.pins_of(mcu)
+    vdd = {net for p, fn, _, net in pins if fn in ("VDD", "VBAT")}
+    vss = {net for p, fn, _, net in pins if fn.split("/")[0] in ("VSS", "VSSA", "EP")}
+    vdda = {net for p, fn, _, net in pins if fn.startswith("VDDA")}
+    if len(vdd) != 1 or not nl.is_supply(next(iter(vdd))) or "GND" in vdd:
+        errors.append(f"mcu supply: VDD/VBAT pins on {sorted(vdd)}, expected one positive supply net")
+    if vss != {"GND"}:
+        errors.append(f"mcu supply: VSS/VSSA/EP pins on {sorted(vss)}, expected GND")
+    if len(vdda) != 1 or "GND" in vdda or not nl.is_supply(next(iter(vdda))):
+        errors.append(f"mcu supply: VDDA on {sorted(vdda)}, expected a filtered positive supply")
+    # usb data pair: connector D+ to bridge D+, D- to D-, never crossed
+    usb = nl.by_role("usb")
+    if len(usb) != 1 or bridge is None:
+        errors.append(f"schematic: expected one part with Role=usb and a bridge, found {usb}")
+    else:
+        for line in ("D+", "D-"):
+            conn = {net for p, fn, _, net in nl.pins_of(usb[0]) if fn == line}
+            _, br = nl.net_of_function(bridge, line)
+            if conn != {br}:
+                errors.append(f"usb: connector {line} on {sorted(conn)}, bridge {line} on {br}")
+    # encoder and pedal ports: supply and ground pins where the cable expects them
+    enc_supply = set()
+    for ref in nl.comps:
+        role = nl.role(ref)
+        if role.startswith("encoder.") or role.startswith("pedal."):
+            for p, fn, _, net in nl.pins_of(ref):
+                if fn == "GND" and net != "GND":
+                    errors.append(f"{ref} ({role}): GND pin on {net}")
+                if fn == "+5V":
+                    enc_supply.add(net)
+                    if not nl.is_supply(net) or net.startswith("GND"):
+                        errors.append(f"{ref} ({role}): +5V pin on {net}, not a supply")
+    if len(enc_supply) > 1:
+        errors.append(f"encoder ports fed from different supplies: {sorted(enc_supply)}")
+    # reset reaches the swd header; boot0 is pulled down (boot from flash unless the button is held)
+    swd = nl.by_role("swd")
+    _, nrst = nl.net_of_function(mcu, "NRST")
+    if swd and nl.net_of_function(swd[0], "nRESET")[1] != nrst:
+        errors.append(f"swd: header nRESET not on the MCU's NRST ({nrst})")
+    bp, boot0 = nl.net_of_function(mcu, "BOOT0")
+    _, _, pulls = follow(nl, mcu, bp) if bp else (None, None, [])
+    if not any(s == "GND" for _, s, _ in pulls):
+        errors.append(f"BOOT0 ({boot0}) has no pull-down: the MCU may start the ROM bootloader")
+    return errors
 
 
 def pin_of(nl: Netlist, ref: str, function: str):
@@ -602,6 +654,29 @@ def self_test(nl0: Netlist, pm0: dict) -> int:
                             for r, p, f, t in nodes]
         nl.pin_net = {(r, p): net for net, nodes in nl.nets.items() for r, p, _, _ in nodes}
     nl_case("mcu symbol pin numbers swapped", "Table 8", wrong_symbol_pin)
+
+    def usb_swapped(nl):
+        usb = nl.by_role("usb")[0]
+        _, dp = nl.net_of_function(bridge, "D+")
+        _, dm = nl.net_of_function(bridge, "D-")
+        move_node(nl, bridge, "D+", dm)
+        move_node(nl, bridge, "D-", dp)
+    nl_case("usb D+/D- swapped at the bridge", "usb:", usb_swapped)
+
+    def boot0_floating(nl):
+        bp, net = nl.net_of_function(mcu, "BOOT0")
+        r = next(r for r, _, _, _ in nl.nets[net] if is_resistor(nl, r))
+        nl.nets[net] = [n for n in nl.nets[net] if n[0] != r]
+        del nl.pin_net[(r, "1")]
+        del nl.pin_net[(r, "2")]
+        for k in list(nl.nets):
+            nl.nets[k] = [n for n in nl.nets[k] if n[0] != r]
+    nl_case("BOOT0 pull-down missing", "BOOT0", boot0_floating)
+
+    def enc_gnd_open(nl):
+        j = nl.by_role("encoder.twist")[0]
+        move_node(nl, j, "GND", "ENC_TW_GND_OPEN")
+    nl_case("encoder port ground pin not on GND", "GND pin", enc_gnd_open)
 
     def no_mpn(nl):
         nl.comps["C1"]["fields"]["MPN"] = ""
