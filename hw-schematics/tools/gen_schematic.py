@@ -275,7 +275,7 @@ def build() -> Sheet:
           footprint="Package_DFN_QFN:QFN-24-1EP_4x4mm_P0.5mm_EP2.6x2.6mm",
           **mpn("Silicon Labs", "CP2102N-A02-GQFN24", "FTDI FT231XQ-R (QFN-20, needs a board revision)"),
           Role="usb-uart")
-    y = 111.76
+    y = 124.46
     cap(200.66, y, "+5V", "GND", "1u", "GRM188R61E105KA12D")
     cap(210.82, y, "+5V", "GND", *C100N)
     cap(223.52, y, "+VDD_BR", "GND", "1u", "GRM188R61E105KA12D")
@@ -387,11 +387,11 @@ def encoder_port(jref, tag, role, y0, s, ref, res, cap, TVS, C100N):
 def pedal_port(jref, tag, x0, s, ref, res, cap, TVS):
     conn = sym_conn("Conn_Pedal_1x02", [("1", "SIG")], "foot pedal port: switch between SIG and GND",
                     bottom=[("2", "GND")])
-    s.add(jref, conn, x0, 50.8, {"1": f"PEDAL_{tag}_RAW", "2": "GND"}, f"PEDAL_{tag}",
+    s.add(jref, conn, x0, 45.72, {"1": f"PEDAL_{tag}_RAW", "2": "GND"}, f"PEDAL_{tag}",
           "Connector_JST:JST_XH_B2B-XH-A_1x02_P2.50mm_Vertical",
           **mpn("JST", "B2B-XH-A(LF)(SN)", "Molex 22-23-2021 (KK 254, other footprint)"),
           Role=f"pedal.{tag.lower()}")
-    y = 88.9
+    y = 101.6
     x = x0
     s.add(ref("D"), TVS, x, y, {"1": f"PEDAL_{tag}_RAW", "2": "GND"}, "TVS 5V", FP_TVS,
           **mpn("Nexperia", "PESD5V0S1BA,115", "onsemi ESD5Z5.0T1G (SOD-523)"))
