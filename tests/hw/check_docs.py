@@ -100,6 +100,7 @@ def main(argv):
         "insertion-encoder.svg": [f"{mm_per_count:.5f} mm/count", f"{d_mm:g} mm / {cpr_i}", f"{ppr_i} PPR"],
         "twist-sleeve.svg": [f"{rad_per_count * 1e3:.3f} mrad/count", f"2π / {cpr_t_sleeve}", f"{ppr_t} PPR"],
         "box-layout.svg": [],
+        "sheath-port.svg": [],
     }
     for name, wants in want_svg.items():
         path = os.path.join(hw, "docs", name)
