@@ -4,10 +4,12 @@
 namespace cathlab::app {
 
 int demo_main(int argc, char** argv);
+int render_demo_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
       {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
+      {"render-demo", "render a synthetic fluoroscopy session to PNG frames + JSON", render_demo_main},
       {nullptr, nullptr, nullptr},
   };
   return table;

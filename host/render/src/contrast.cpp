@@ -1,0 +1,172 @@
+// contrast — flow graph, Dijkstra transit times, lagged rectangular pulses (see header).
+#include "cathlab/render/contrast.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <queue>
+#include <stdexcept>
+#include <string>
+
+namespace cathlab::render {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// a pulse whose every sample has decayed below this fraction of c_mix is dropped
+constexpr double kNegligible = 1e-4;
+}  // namespace
+
+void validate(const ContrastParams& p) {
+  auto bad = [](const char* f) { throw std::invalid_argument(std::string("contrast.") + f + ": must be positive and finite"); };
+  if (!(p.injection_rate_m3_s > 0.0) || !std::isfinite(p.injection_rate_m3_s)) bad("injection_rate_m3_s");
+  if (!(p.bolus_volume_m3 > 0.0) || !std::isfinite(p.bolus_volume_m3)) bad("bolus_volume_m3");
+  if (!(p.washout_time_constant_s > 0.0) || !std::isfinite(p.washout_time_constant_s)) bad("washout_time_constant_s");
+  if (!(p.max_mix_fraction > 0.0) || !(p.max_mix_fraction <= 1.0)) bad("max_mix_fraction");
+  if (!(p.mean_to_peak_flow > 0.0) || !std::isfinite(p.mean_to_peak_flow)) bad("mean_to_peak_flow");
+}
+
+ContrastTransport::ContrastTransport(const Anatomy& anatomy, const ContrastParams& params)
+    : anatomy_(anatomy), params_(params) {
+  validate(anatomy);
+  validate(params);
+  const int nv = static_cast<int>(anatomy.vessels.size());
+  int total = 0;
+  for (const Vessel& v : anatomy.vessels) {
+    offset_.push_back(total);
+    total += static_cast<int>(v.centreline_m.size());
+  }
+  edges_.resize(total);
+  conc_.assign(total, 0.0);
+  for (int v = 0; v < nv; ++v) {
+    const Vessel& vs = anatomy.vessels[v];
+    const int n = static_cast<int>(vs.centreline_m.size());
+    for (int i = 0; i + 1 < n; ++i) {
+      const double dt = (vs.centreline_m[i + 1] - vs.centreline_m[i]).norm() / vs.blood_velocity_m_s;
+      if (vs.flow_toward_end) edges_[offset_[v] + i].push_back({offset_[v] + i + 1, dt});
+      else edges_[offset_[v] + i + 1].push_back({offset_[v] + i, dt});
+    }
+    if (vs.parent < 0) continue;
+    // junction: the branch end nearer to the parent's centreline, joined to its nearest sample
+    const Vessel& pv = anatomy.vessels[vs.parent];
+    auto nearest = [&](const Eigen::Vector3d& p, double& dist) {
+      int best = 0;
+      dist = kInf;
+      for (int k = 0; k < static_cast<int>(pv.centreline_m.size()); ++k) {
+        const double dd = (pv.centreline_m[k] - p).norm();
+        if (dd < dist) {
+          dist = dd;
+          best = k;
+        }
+      }
+      return best;
+    };
+    double d_first = 0.0, d_last = 0.0;
+    const int k_first = nearest(vs.centreline_m.front(), d_first);
+    const int k_last = nearest(vs.centreline_m.back(), d_last);
+    const bool at_start = d_first <= d_last;
+    const int own = offset_[v] + (at_start ? 0 : n - 1);
+    const int par = offset_[vs.parent] + (at_start ? k_first : k_last);
+    const double dt = (at_start ? d_first : d_last) / vs.blood_velocity_m_s;
+    // flow leaves the parent into the branch if the branch runs away from the junction
+    if (vs.flow_toward_end == at_start) edges_[par].push_back({own, dt});
+    else edges_[own].push_back({par, dt});
+  }
+}
+
+bool ContrastTransport::start_injection(double t, const Eigen::Vector3d& tip) {
+  const VesselLocation loc = locate(anatomy_, tip);
+  if (loc.vessel < 0) return false;
+  stop_injection(t);
+  const Vessel& vs = anatomy_.vessels[loc.vessel];
+  const double seg_len = (vs.centreline_m[loc.segment + 1] - vs.centreline_m[loc.segment]).norm();
+  // the first sample downstream of the tip and the time to reach it
+  const int first = offset_[loc.vessel] + loc.segment + (vs.flow_toward_end ? 1 : 0);
+  const double t_first = (vs.flow_toward_end ? 1.0 - loc.fraction : loc.fraction) * seg_len / vs.blood_velocity_m_s;
+  Pulse p;
+  p.tau_s.assign(conc_.size(), kInf);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
+  p.tau_s[first] = t_first;
+  open.push({t_first, first});
+  while (!open.empty()) {
+    const auto [tt, node] = open.top();
+    open.pop();
+    if (tt > p.tau_s[node]) continue;
+    for (const Edge& e : edges_[node]) {
+      if (tt + e.dt_s < p.tau_s[e.to]) {
+        p.tau_s[e.to] = tt + e.dt_s;
+        open.push({tt + e.dt_s, e.to});
+      }
+    }
+  }
+  const double r = vs.radius_m[loc.segment] + loc.fraction * (vs.radius_m[loc.segment + 1] - vs.radius_m[loc.segment]);
+  const double q_blood = params_.mean_to_peak_flow * vs.blood_velocity_m_s * M_PI * r * r;
+  const double q = params_.injection_rate_m3_s;
+  p.c_mix = std::min(params_.max_mix_fraction, q / (q + q_blood));
+  p.t0_s = t;
+  p.t1_s = t + params_.bolus_volume_m3 / q;
+  pulses_.push_back(std::move(p));
+  return true;
+}
+
+void ContrastTransport::stop_injection(double t) {
+  if (!pulses_.empty() && pulses_.back().t1_s > t) pulses_.back().t1_s = std::max(t, pulses_.back().t0_s);
+}
+
+bool ContrastTransport::injecting(double t) const {
+  return !pulses_.empty() && pulses_.back().t0_s <= t && t < pulses_.back().t1_s;
+}
+
+double ContrastTransport::volume_used_m3(double t) const {
+  double v = volume_before_m3_;
+  for (const Pulse& p : pulses_) v += params_.injection_rate_m3_s * std::clamp(t - p.t0_s, 0.0, p.t1_s - p.t0_s);
+  return v;
+}
+
+double ContrastTransport::transit_time(int vessel, int sample) const {
+  return pulses_.empty() ? kInf : pulses_.back().tau_s[offset_[vessel] + sample];
+}
+
+void ContrastTransport::update(double t) {
+  std::fill(conc_.begin(), conc_.end(), 0.0);
+  const double tw = params_.washout_time_constant_s;
+  const double drop_after = tw * std::log(1.0 / kNegligible);
+  for (std::size_t k = 0; k < pulses_.size();) {
+    const Pulse& p = pulses_[k];
+    const double dur = p.t1_s - p.t0_s;
+    const double plateau = 1.0 - std::exp(-dur / tw);
+    bool alive = t < p.t1_s;
+    for (std::size_t i = 0; i < conc_.size(); ++i) {
+      const double tau = p.tau_s[i];
+      if (tau == kInf) continue;
+      const double s = t - p.t0_s - tau;
+      if (s <= 0.0) {
+        alive = true;
+        continue;
+      }
+      double c;
+      if (s <= dur) {
+        c = 1.0 - std::exp(-s / tw);
+        alive = true;
+      } else {
+        c = plateau * std::exp(-(s - dur) / tw);
+        if (s - dur < drop_after) alive = true;
+      }
+      conc_[i] += p.c_mix * c;
+    }
+    if (!alive) {
+      // fully washed out everywhere: fold its volume into the running total and forget it
+      volume_before_m3_ += params_.injection_rate_m3_s * dur;
+      pulses_.erase(pulses_.begin() + static_cast<std::ptrdiff_t>(k));
+      continue;
+    }
+    ++k;
+  }
+  max_conc_ = 0.0;
+  for (double& c : conc_) {
+    c = std::min(c, 1.0);
+    max_conc_ = std::max(max_conc_, c);
+  }
+}
+
+}  // namespace cathlab::render
