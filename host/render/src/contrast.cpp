@@ -103,6 +103,10 @@ bool ContrastTransport::start_injection(double t, const Eigen::Vector3d& tip) {
   const double q_blood = params_.mean_to_peak_flow * vs.blood_velocity_m_s * M_PI * r * r;
   const double q = params_.injection_rate_m3_s;
   p.c_mix = std::min(params_.max_mix_fraction, q / (q + q_blood));
+  p.tau_max_s = 0.0;
+  for (double tt : p.tau_s) {
+    if (tt != kInf) p.tau_max_s = std::max(p.tau_max_s, tt);
+  }
   p.t0_s = t;
   p.t1_s = t + params_.bolus_volume_m3 / q;
   pulses_.push_back(std::move(p));
@@ -130,35 +134,23 @@ double ContrastTransport::transit_time(int vessel, int sample) const {
 void ContrastTransport::update(double t) {
   std::fill(conc_.begin(), conc_.end(), 0.0);
   const double tw = params_.washout_time_constant_s;
+  // after the tail has passed the farthest sample by this long, every sample is below
+  // kNegligible * c_mix: the pulse is forgotten and its volume kept in the running total
   const double drop_after = tw * std::log(1.0 / kNegligible);
   for (std::size_t k = 0; k < pulses_.size();) {
     const Pulse& p = pulses_[k];
-    const double dur = p.t1_s - p.t0_s;
-    const double plateau = 1.0 - std::exp(-dur / tw);
-    bool alive = t < p.t1_s;
-    for (std::size_t i = 0; i < conc_.size(); ++i) {
-      const double tau = p.tau_s[i];
-      if (tau == kInf) continue;
-      const double s = t - p.t0_s - tau;
-      if (s <= 0.0) {
-        alive = true;
-        continue;
-      }
-      double c;
-      if (s <= dur) {
-        c = 1.0 - std::exp(-s / tw);
-        alive = true;
-      } else {
-        c = plateau * std::exp(-(s - dur) / tw);
-        if (s - dur < drop_after) alive = true;
-      }
-      conc_[i] += p.c_mix * c;
-    }
-    if (!alive) {
-      // fully washed out everywhere: fold its volume into the running total and forget it
-      volume_before_m3_ += params_.injection_rate_m3_s * dur;
+    if (t >= p.t1_s && t - p.t1_s - p.tau_max_s > drop_after) {
+      volume_before_m3_ += params_.injection_rate_m3_s * (p.t1_s - p.t0_s);
       pulses_.erase(pulses_.begin() + static_cast<std::ptrdiff_t>(k));
       continue;
+    }
+    const double dur = p.t1_s - p.t0_s;
+    const double plateau = 1.0 - std::exp(-dur / tw);
+    for (std::size_t i = 0; i < conc_.size(); ++i) {
+      const double s = t - p.t0_s - p.tau_s[i];  // -inf for unreachable samples
+      if (!(s > 0.0)) continue;
+      const double c = s <= dur ? 1.0 - std::exp(-s / tw) : plateau * std::exp(-(s - dur) / tw);
+      conc_[i] += p.c_mix * c;
     }
     ++k;
   }

@@ -76,6 +76,7 @@ class ContrastTransport {
     std::vector<double> tau_s;  // transit time per sample (infinity: unreachable)
     double t0_s, t1_s;          // injection start and end
     double c_mix;
+    double tau_max_s;           // largest finite transit time
   };
 
   const Anatomy& anatomy_;
