@@ -15,10 +15,12 @@ BodyModel default_body() {
   for (double side : {-1.0, 1.0}) {
     std::vector<Eigen::Vector3d> p;
     std::vector<double> r;
-    for (int k = 0; k <= 6; ++k) {
-      const double z = -0.12 + 0.05 * k;
-      p.emplace_back(side * 0.085, -0.005, z);
-      r.push_back(0.045 + 0.012 * std::sin(M_PI * k / 6.0));  // widest mid-thorax
+    // finely sampled: each segment has one radius, so coarse samples would show as steps
+    const int n = 30;
+    for (int k = 0; k <= n; ++k) {
+      const double u = static_cast<double>(k) / n;
+      p.emplace_back(side * 0.085, -0.005, -0.12 + 0.30 * u);
+      r.push_back(0.03 + 0.03 * std::sin(M_PI * (0.15 + 0.85 * u)));  // widest mid-thorax, apex narrow
     }
     append_polyline(b.structures, p, r, lung_excess);
   }
@@ -56,19 +58,25 @@ void form_background(const CArm& carm, const BodyModel& body, float* tau) {
   const double ia = 1.0 / body.torso_half_axes_m.x(), ib = 1.0 / body.torso_half_axes_m.y();
   // elliptic cylinder chord in scaled coordinates: |(o + t v)_xy scaled| <= 1
   const double ox = (S.x() - body.torso_centre_m.x()) * ia, oy = (S.y() - body.torso_centre_m.y()) * ib;
+  // ray direction of pixel (x, y) = v0 + x eu + y ev, only its x and y components matter here
+  const Eigen::Vector3d v0 = carm.detector_point(0.5, 0.5) - S;
+  const Eigen::Vector3d eu = carm.pixel_pitch_m() * carm.image_right();
+  const Eigen::Vector3d ev = -carm.pixel_pitch_m() * carm.image_up();
   for (int y = 0; y < H; ++y) {
+    const Eigen::Vector3d vr = v0 + y * ev;
+    float* row = tau + static_cast<std::ptrdiff_t>(y) * W;
     for (int x = 0; x < W; ++x) {
-      const Eigen::Vector3d v = carm.detector_point(x + 0.5, y + 0.5) - S;
-      const double vx = v.x() * ia, vy = v.y() * ib;
+      const double wx = vr.x() + x * eu.x(), wy = vr.y() + x * eu.y(), wz = vr.z() + x * eu.z();
+      const double vx = wx * ia, vy = wy * ib;
       const double A = vx * vx + vy * vy, B = ox * vx + oy * vy, C = ox * ox + oy * oy - 1.0;
       const double disc = B * B - A * C;
       double chord = 0.0;
       if (A > 1e-300 && disc > 0.0) {
         const double sq = std::sqrt(disc);
         const double t0 = std::max((-B - sq) / A, 0.0), t1 = std::min((-B + sq) / A, 1.0);
-        if (t1 > t0) chord = (t1 - t0) * v.norm();
+        if (t1 > t0) chord = (t1 - t0) * std::sqrt(wx * wx + wy * wy + wz * wz);
       }
-      tau[static_cast<std::ptrdiff_t>(y) * W + x] = static_cast<float>(body.water_mu_per_m * chord);
+      row[x] = static_cast<float>(body.water_mu_per_m * chord);
     }
   }
   splat(carm, body.structures, tau);

@@ -1,4 +1,5 @@
 // demo_script — the synthetic session of `cathlab render-demo` (see headless.hpp).
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -20,7 +21,9 @@ std::vector<ScriptFrame> arch_demo_script(const render::Anatomy& arch, int frame
     ScriptFrame f;
     f.t_s = k / fps;
     const double adv = std::min(1.0, u / 0.5);
-    const double tip_s = s_start + (s_end - s_start) * (0.5 - 0.5 * std::cos(M_PI * adv));
+    // on the roadmap the catheter advances another 2 cm, dark on the white vessel
+    const double tip_s = s_start + (s_end - s_start) * (0.5 - 0.5 * std::cos(M_PI * adv)) +
+                         0.02 * std::clamp((u - 0.8) / 0.2, 0.0, 1.0);
     f.catheter = render::catheter_along(path, tip_s);
     f.carm.isocentre_m = {0.0, -0.01, 0.09};
     f.carm.field_m = 0.25;
