@@ -14,3 +14,6 @@ add_library(cathlab_render
 target_include_directories(cathlab_render PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_render PUBLIC Eigen3::Eigen)
 cathlab_warnings(cathlab_render)
+# lets the pixel loops vectorise (sqrt without errno, selects over possibly-inf divisions);
+# IEEE results, infinities and NaN handling are unchanged (this is not -ffast-math)
+target_compile_options(cathlab_render PRIVATE -fno-math-errno -fno-trapping-math)

@@ -298,6 +298,32 @@ TEST(Fluoroscope, RoadmapShowsVesselsWhiteOverACancelledBackground) {
   EXPECT_NEAR(grey(a.vessels[3].centreline_m[6]), 128, 1);  // never opacified
 }
 
+TEST(Fluoroscope, MovingArmUsesACoarseBackgroundThenRefinesIt) {
+  FluoroParams p = quiet();
+  Fluoroscope f(Anatomy{}, kN, kN, p);
+  FrameInput in;
+  in.carm = small_field();
+  in.fluoro_pedal = true;
+  f.render(in);
+  EXPECT_FALSE(f.stats().background_coarse);  // the first view is formed in full
+  in.carm.lao_rad = 0.3;                       // the arm moves
+  in.t_s = 0.1;
+  f.render(in);
+  EXPECT_TRUE(f.stats().background_coarse);
+  const std::vector<float> coarse = f.background_tau();
+  in.t_s = 0.2;                                // and stops
+  f.render(in);
+  EXPECT_TRUE(f.stats().background_rebuilt);
+  EXPECT_FALSE(f.stats().background_coarse);
+  Fluoroscope fresh(Anatomy{}, kN, kN, p);
+  fresh.render(in);
+  EXPECT_EQ(f.background_tau(), fresh.background_tau());  // refined = formed from scratch
+  // bilinear from half resolution: exact on smooth tissue, off only at bone and lung edges
+  double sum = 0.0;
+  for (std::size_t i = 0; i < coarse.size(); ++i) sum += std::abs(coarse[i] - fresh.background_tau()[i]);
+  EXPECT_LT(sum / static_cast<double>(coarse.size()), 0.01);
+}
+
 TEST(Fluoroscope, DeterministicForASeed) {
   const Anatomy a = testing::y_tree();
   const CatheterPose cath = catheter_in_left_branch();

@@ -76,10 +76,37 @@ Fluoroscope::Fluoroscope(const Anatomy& anatomy, int width_px, int height_px, Fl
   out_.resize(width_, height_);
 }
 
-void Fluoroscope::set_pose(const CArmPose& pose) {
+void Fluoroscope::set_pose(const CArmPose& pose, bool coarse) {
+  const bool moved = !have_pose_ || !(pose == carm_->pose());
   carm_ = std::make_unique<CArm>(pose, width_, height_);
   have_pose_ = true;
-  form_background(*carm_, params_.body, tau_bg_.data());
+  bg_coarse_ = coarse;
+  if (coarse) {
+    // half resolution, bilinear up: the background is smooth at the scale of two pixels, and
+    // this frame is one of a C-arm motion; the next still frame forms it at full resolution
+    const int hw = width_ / 2, hh = height_ / 2;
+    const CArm half(pose, hw, hh);
+    coarse_.resize(static_cast<std::size_t>(hw) * hh);
+    form_background(half, params_.body, coarse_.data());
+    for (int y = 0; y < height_; ++y) {
+      const float fy = std::clamp(0.5f * static_cast<float>(y) - 0.25f, 0.0f, static_cast<float>(hh - 1));
+      const int y0 = std::min(static_cast<int>(fy), hh - 2);
+      const float wy = fy - static_cast<float>(y0);
+      const float* r0 = coarse_.data() + static_cast<std::size_t>(y0) * hw;
+      const float* r1 = r0 + hw;
+      float* out = tau_bg_.data() + static_cast<std::size_t>(y) * width_;
+      for (int x = 0; x < width_; ++x) {
+        const float fx = std::clamp(0.5f * static_cast<float>(x) - 0.25f, 0.0f, static_cast<float>(hw - 1));
+        const int x0 = std::min(static_cast<int>(fx), hw - 2);
+        const float wx = fx - static_cast<float>(x0);
+        const float top = r0[x0] + wx * (r0[x0 + 1] - r0[x0]);
+        const float bot = r1[x0] + wx * (r1[x0 + 1] - r1[x0]);
+        out[x] = top + wy * (bot - top);
+      }
+    }
+  } else {
+    form_background(*carm_, params_.body, tau_bg_.data());
+  }
   // circular field: the disc inscribed in the image
   row_x0_.resize(height_);
   row_x1_.resize(height_);
@@ -93,7 +120,10 @@ void Fluoroscope::set_pose(const CArmPose& pose) {
     if (x1 < x0) x1 = x0;
     row_x0_[y] = x0;
     row_x1_[y] = x1;
-    for (int x = x0; x < x1; x += 3) inside.push_back(tau_bg_[static_cast<std::size_t>(y) * width_ + x]);
+    // every 4th pixel of every 4th row is plenty for a median
+    if (y % 4 == 0) {
+      for (int x = x0; x < x1; x += 4) inside.push_back(tau_bg_[static_cast<std::size_t>(y) * width_ + x]);
+    }
   }
   // automatic brightness control: the detector dose refers to the median background
   std::nth_element(inside.begin(), inside.begin() + inside.size() / 2, inside.end());
@@ -104,10 +134,13 @@ void Fluoroscope::set_pose(const CArmPose& pose) {
   for (int i = 0; i < kSigmaLutSize; ++i) {
     sigma_lut_[i] = static_cast<float>(stats_.sigma_ref * std::exp(0.5 * (kSigmaLutLow + i * kSigmaLutStep)));
   }
-  filt_valid_ = false;
-  mask_valid_ = false;
-  mask_score_ = 0.0;
+  if (moved) {  // a new view: the filter history and the roadmap mask belong to the old one
+    filt_valid_ = false;
+    mask_valid_ = false;
+    mask_score_ = 0.0;
+  }
   stats_.background_rebuilt = true;
+  stats_.background_coarse = coarse;
 }
 
 void Fluoroscope::form_dynamic(const FrameInput& in) {
@@ -222,8 +255,16 @@ const Image& Fluoroscope::render(const FrameInput& in) {
   t_prev_ = in.t_s;
   ++stats_.frame;
   stats_.background_rebuilt = false;
+  stats_.background_coarse = bg_coarse_;
   stats_.injection_refused = false;
-  if (!have_pose_ || !(in.carm == carm_->pose())) set_pose(in.carm);
+  if (!have_pose_ || !(in.carm == carm_->pose())) {
+    // the first view is formed in full; later changes are C-arm motion
+    const bool coarse = have_pose_ && params_.coarse_background_while_moving && width_ % 2 == 0 &&
+                        height_ % 2 == 0 && width_ >= 64 && height_ >= 64;
+    set_pose(in.carm, coarse);
+  } else if (bg_coarse_ && in.fluoro_pedal) {
+    set_pose(in.carm, false);  // the arm has stopped: refine the background
+  }
 
   // contrast key: a rising edge starts a bolus at the tip, a falling edge ends it early
   if (in.inject && !inject_prev_) {

@@ -167,24 +167,28 @@ std::int64_t splat(const CArm& carm, const std::vector<TubeSegment>& segments, f
         const float vx = vrx + fx * eux, vy = vry + fx * euy, vz = vrz + fx * euz;
         const float vd = vx * c.d[0] + vy * c.d[1] + vz * c.d[2];
         const float vv = vx * vx + vy * vy + vz * vz;
-        const float vp2 = std::max(vv - vd * vd, 1e-20f);
+        const float vp2r = vv - vd * vd;
+        const float vp2 = vp2r > 1e-20f ? vp2r : 1e-20f;
         const float q = vx * c.g[0] + vy * c.g[1] + vz * c.g[2];
         const float disc = c.r2 * vp2 - q * q;
         const float inv = 1.0f / vp2;
         const float tm = -(vx * c.wp[0] + vy * c.wp[1] + vz * c.wp[2]) * inv;
-        const float del = std::sqrt(std::max(disc, 0.0f)) * inv;
+        const float del = std::sqrt(disc > 0.0f ? disc : 0.0f) * inv;
         float lo = tm - del, hi = tm + del;
-        // mitre plane at a: n0.w + t n0.v >= 0
+        // mitre plane at a: n0.w + t n0.v >= 0 (a lower bound on t if n0.v >= 0, else upper)
         const float a0 = vx * c.n0[0] + vy * c.n0[1] + vz * c.n0[2];
         const float t0 = -c.n0w / a0;
-        lo = a0 >= 0.0f ? std::max(lo, t0) : lo;
-        hi = a0 >= 0.0f ? hi : std::min(hi, t0);
+        const bool up0 = a0 >= 0.0f;
+        lo = (up0 & (t0 > lo)) ? t0 : lo;
+        hi = (!up0 & (t0 < hi)) ? t0 : hi;
         // mitre plane at b: n1.(S - b) + t n1.v <= 0
         const float a1 = vx * c.n1[0] + vy * c.n1[1] + vz * c.n1[2];
         const float t1 = -c.n1w / a1;
-        hi = a1 >= 0.0f ? std::min(hi, t1) : hi;
-        lo = a1 >= 0.0f ? lo : std::max(lo, t1);
-        const float chord = (disc > 0.0f && hi > lo) ? (hi - lo) * std::sqrt(vv) : 0.0f;
+        const bool up1 = a1 >= 0.0f;
+        hi = (up1 & (t1 < hi)) ? t1 : hi;
+        lo = (!up1 & (t1 > lo)) ? t1 : lo;
+        const float span = hi - lo;
+        const float chord = ((disc > 0.0f) & (span > 0.0f)) ? span * std::sqrt(vv) : 0.0f;
         row[x] += c.mu * chord;
       }
     }

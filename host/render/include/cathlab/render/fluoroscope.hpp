@@ -55,6 +55,9 @@ struct FluoroParams {
   double roadmap_gain = 110.0;             // grey levels per unit of tau in the subtracted view
   double tip_force_warning_n = 0.5;        // HUD warning threshold; no published value (§6 item 5)
   bool hud = true;
+  // while the C-arm moves, form the background at half resolution (4x cheaper) and refine it
+  // on the first still frame
+  bool coarse_background_while_moving = true;
   ContrastParams contrast;
   BodyModel body = default_body();
 };
@@ -79,6 +82,7 @@ struct FrameStats {
   bool live = false;               // this frame was exposed (pedal pressed)
   bool roadmap_shown = false;
   bool background_rebuilt = false;
+  bool background_coarse = false;  // half-resolution background (C-arm moving)
   bool injecting = false;
   bool injection_refused = false;  // inject pressed with the tip outside every lumen
   double fluoro_time_s = 0.0;
@@ -113,7 +117,7 @@ class Fluoroscope {
   const std::vector<float>& filtered_tau() const { return filt_; }
 
  private:
-  void set_pose(const CArmPose& pose);
+  void set_pose(const CArmPose& pose, bool coarse);
   void form_dynamic(const FrameInput& in);
   void compose(bool roadmap);
 
@@ -123,6 +127,8 @@ class Fluoroscope {
   ContrastTransport contrast_;
   std::unique_ptr<CArm> carm_;
   bool have_pose_ = false;
+  bool bg_coarse_ = false;             // background formed at half resolution (arm moving)
+  std::vector<float> coarse_;
 
   std::vector<TubeSegment> lumen_;      // all vessel segments; mu set per frame
   std::vector<int> lumen_node_;         // graph index of each segment's first sample
