@@ -26,6 +26,7 @@ constexpr KeyMap kKeys[] = {
     {"-", Action::kZoomOut, false},          {"Keypad -", Action::kZoomOut, false},
     {"PageUp", Action::kTableHead, true},    {"PageDown", Action::kTableFoot, true},
     {"N", Action::kNextCatheter, false},     {"Backspace", Action::kReset, false},
+    {"W", Action::kAdvance, true},           {"S", Action::kRetract, true},
 };
 
 const KeyMap* find(const char* name) {

@@ -5,7 +5,8 @@
 //
 // Keys: F or Space = fluoro pedal (held), C = contrast (held), R = roadmap on/off,
 // arrows = LAO/RAO (left/right) and cranial/caudal (up/down), + / - = zoom in / out,
-// PageUp/PageDown = table head/foot, N = next catheter, Backspace = reset, Esc or close = quit.
+// PageUp/PageDown = table head/foot, N = next catheter, Backspace = reset, Esc or close = quit,
+// W / S = advance / retract the catheter (keyboard stand-in for the rig).
 #pragma once
 
 #include <memory>
@@ -31,6 +32,8 @@ enum class Action {
   kTableFoot,
   kNextCatheter,
   kReset,
+  kAdvance,       // keyboard stand-in for the rig: push (held)
+  kRetract,       // pull (held)
 };
 
 struct Input {
