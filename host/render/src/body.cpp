@@ -10,13 +10,13 @@ BodyModel default_body() {
   BodyModel b;
   const double lung_excess = -15.0;  // (0.25 - 1) * water [1/m]
   const double vertebra_excess = 22.0;
-  const double rib_excess = 40.0;    // thin cortical shell: denser than the vertebral body average
+  const double rib_excess = 28.0;    // thin cortical shell round marrow
   // lungs: two vertical tubes either side of the mediastinum
   for (double side : {-1.0, 1.0}) {
     std::vector<Eigen::Vector3d> p;
     std::vector<double> r;
     // finely sampled: each segment has one radius, so coarse samples would show as steps
-    const int n = 30;
+    const int n = 100;  // radius steps of < 1 mm between segments
     for (int k = 0; k <= n; ++k) {
       const double u = static_cast<double>(k) / n;
       p.emplace_back(side * 0.085, -0.005, -0.12 + 0.30 * u);
