@@ -166,16 +166,18 @@ void Fluoroscope::form_dynamic(const FrameInput& in) {
     const CatheterPose& c = *in.catheter;
     const int tip = c.tip < 0 ? static_cast<int>(c.nodes_m.size()) - 1 : c.tip;
     cath_.clear();
-    std::vector<Eigen::Vector3d> pts(c.nodes_m.begin(), c.nodes_m.begin() + tip + 1);
     // drop coincident nodes (a resting rod may stack them); a segment needs a direction
-    std::vector<Eigen::Vector3d> clean;
-    for (const auto& p : pts) {
-      if (clean.empty() || (p - clean.back()).norm() > 1e-7) clean.push_back(p);
+    std::vector<Eigen::Vector3d>& clean = scratch_pts_;
+    clean.clear();
+    for (int k = 0; k <= tip; ++k) {
+      if (clean.empty() || (c.nodes_m[k] - clean.back()).norm() > 1e-7) clean.push_back(c.nodes_m[k]);
     }
     if (clean.size() >= 2) {
-      append_polyline(cath_, clean, std::vector<double>(clean.size(), c.outer_radius_m), params_.catheter_mu_per_m);
+      scratch_r_.assign(clean.size(), c.outer_radius_m);
+      append_polyline(cath_, clean, scratch_r_, params_.catheter_mu_per_m);
       // marker band: the last tip_marker_length of the polyline, overlaid with extra mu
-      std::vector<Eigen::Vector3d> band{clean.back()};
+      std::vector<Eigen::Vector3d>& band = scratch_band_;
+      band.assign(1, clean.back());
       double left = c.tip_marker_length_m;
       for (int k = static_cast<int>(clean.size()) - 2; k >= 0 && left > 0.0; --k) {
         const double len = (clean[k + 1] - clean[k]).norm();
@@ -189,7 +191,8 @@ void Fluoroscope::form_dynamic(const FrameInput& in) {
       }
       std::reverse(band.begin(), band.end());
       if (band.size() >= 2 && c.tip_marker_length_m > 0.0) {
-        append_polyline(cath_, band, std::vector<double>(band.size(), c.outer_radius_m), params_.tip_marker_mu_per_m);
+        scratch_r_.assign(band.size(), c.outer_radius_m);
+        append_polyline(cath_, band, scratch_r_, params_.tip_marker_mu_per_m);
       }
       stats_.splat_pixels += splat(*carm_, cath_, tau_cath_.data());
     }

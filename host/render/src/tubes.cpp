@@ -13,15 +13,16 @@ void append_polyline(std::vector<TubeSegment>& out, const std::vector<Eigen::Vec
                      const std::vector<double>& r, double mu) {
   const std::size_t n = p.size();
   if (n < 2) return;
-  std::vector<Eigen::Vector3d> dir(n - 1);
-  for (std::size_t i = 0; i + 1 < n; ++i) dir[i] = (p[i + 1] - p[i]).normalized();
+  // no scratch arrays: this runs for the catheter every frame
+  auto dir = [&](std::size_t i) -> Eigen::Vector3d { return (p[i + 1] - p[i]).normalized(); };
   auto mitre = [&](std::size_t i) -> Eigen::Vector3d {  // plane normal at sample i
-    if (i == 0) return dir[0];
-    if (i == n - 1) return dir[n - 2];
-    const Eigen::Vector3d m = dir[i - 1] + dir[i];
+    if (i == 0) return dir(0);
+    if (i == n - 1) return dir(n - 2);
+    const Eigen::Vector3d m = dir(i - 1) + dir(i);
     // a hairpin (> ~170 deg) has no usable bisector: fall back to the incoming direction
-    return m.norm() > 0.1 ? Eigen::Vector3d(m.normalized()) : dir[i - 1];
+    return m.norm() > 0.1 ? Eigen::Vector3d(m.normalized()) : dir(i - 1);
   };
+  out.reserve(out.size() + n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     TubeSegment s;
     s.a = p[i];

@@ -19,7 +19,9 @@
 // window (dense = dark). Roadmap: the filtered frame of peak opacification of the last bolus is
 // kept as a mask and shown as 128 - g (f - mask): vessels white, catheter dark. Without the
 // fluoro pedal the last image is held (LIH) and only the HUD changes. A circle the width of the
-// detector is the field; corners are black and carry the HUD.
+// detector is the field; corners are black and carry the HUD. While the C-arm moves the
+// background is formed at half resolution and enlarged bilinearly; the first still frame forms
+// it again in full. A frame allocates nothing, except when a bolus starts or the pose changes.
 //
 // Dose figures are model choices, not measurements: 10 nGy per frame at the detector (low-dose
 // fluoro) and k_phi = 250 photons/(mm^2 nGy) (~60 kV beam) give ~150 photons per 0.24 mm pixel
@@ -133,6 +135,8 @@ class Fluoroscope {
   std::vector<TubeSegment> lumen_;      // all vessel segments; mu set per frame
   std::vector<int> lumen_node_;         // graph index of each segment's first sample
   std::vector<TubeSegment> cath_;       // rebuilt per frame (capacity kept)
+  std::vector<Eigen::Vector3d> scratch_pts_, scratch_band_;  // per-frame scratch, capacity kept
+  std::vector<double> scratch_r_;
   std::vector<float> tau_bg_, tau_cath_, tau_con_, filt_, mask_;
   std::vector<int> row_x0_, row_x1_;    // circular field: [x0, x1) per row
   std::vector<float> normal_table_;     // Gaussian deviates
