@@ -5,8 +5,12 @@
 //   FrameAllVessels/N  worst case: every vessel of the arch opacified (injection in the ascending aorta)
 //   PoseChange/N       the C-arm moves every frame: background formed again each frame
 //   Background/N       the background alone
+//   SessionLatency/N   the 90-frame demo session (AP, LIH, rotation to LAO 30, bolus, roadmap):
+//                      per-frame pose-to-pixels time of render(), median and p99 as counters
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 
 #include "cathlab/render/fluoroscope.hpp"
@@ -82,8 +86,40 @@ void Background(benchmark::State& state) {
   }
 }
 
+void SessionLatency(benchmark::State& state) {
+  static Setup s;
+  const int n = static_cast<int>(state.range(0));
+  std::vector<double> ms;
+  const auto path = s.path;
+  for (auto _ : state) {
+    state.PauseTiming();
+    Fluoroscope f(s.arch, n, n);
+    state.ResumeTiming();
+    for (int k = 0; k < 90; ++k) {
+      const double u = k / 89.0;
+      const CatheterPose cath = catheter_along(path, 0.22 + (s.path_len - 0.36) * std::min(1.0, u / 0.5));
+      FrameInput in;
+      in.t_s = k / 15.0;
+      in.catheter = &cath;
+      in.carm = view();
+      in.carm.lao_rad = u >= 0.4 ? view().lao_rad : 0.0;
+      in.fluoro_pedal = !(u >= 0.30 && u < 0.36);
+      in.inject = u >= 0.52 && u < 0.62;
+      in.roadmap = u >= 0.8;
+      const auto t0 = std::chrono::steady_clock::now();
+      benchmark::DoNotOptimize(f.render(in).rgba.data());
+      ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    }
+  }
+  std::sort(ms.begin(), ms.end());
+  state.counters["p50_ms"] = ms[ms.size() / 2];
+  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
+  state.counters["max_ms"] = ms.back();
+}
+
 }  // namespace
 
+BENCHMARK(SessionLatency)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(Frame)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(FrameContrast)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
 BENCHMARK(FrameAllVessels)->Arg(512)->Arg(1024)->Unit(benchmark::kMillisecond);
