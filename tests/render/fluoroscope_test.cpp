@@ -7,7 +7,9 @@
 
 #include <cmath>
 #include <limits>
+#include <memory>
 
+#include "cathlab/render/scenes.hpp"
 #include "test_scenes.hpp"
 
 namespace cathlab::render {
@@ -197,6 +199,40 @@ TEST(Fluoroscope, InjectionOpacifiesDownstreamVesselsOnlyThenWashesOut) {
   f.render(in);
   for (float v : f.contrast_tau()) ASSERT_EQ(v, 0.0f);
   EXPECT_NEAR(f.stats().contrast_used_m3, 9.9e-6, 1e-12);
+}
+
+TEST(Fluoroscope, BranchInsideItsParentIsNotCountedTwice) {
+  // aortic injection: where the left carotid's first samples lie inside the arch lumen, the
+  // contrast signal is the arch's alone, as if the carotid were not there
+  const Anatomy arch = synthetic_arch();
+  Anatomy no_lcca = arch;
+  no_lcca.vessels.erase(no_lcca.vessels.begin() + 5);
+  CatheterPose cath;
+  cath.nodes_m = {arch.vessels[0].centreline_m[0] + Eigen::Vector3d(0, 0, -0.01), arch.vessels[0].centreline_m[1]};
+  auto render_at = [&](const Anatomy& a) {
+    auto f = std::make_unique<Fluoroscope>(a, kN, kN, quiet());
+    FrameInput in;
+    in.catheter = &cath;
+    in.carm.isocentre_m = {0.0, -0.01, 0.08};
+    in.carm.field_m = 0.2;
+    in.fluoro_pedal = true;
+    in.inject = true;
+    f->render(in);
+    in.t_s = 1.0;
+    f->render(in);
+    return f;
+  };
+  const auto with = render_at(arch), without = render_at(no_lcca);
+  const Eigen::Vector3d inside = arch.vessels[5].centreline_m[1];  // 6 mm up a 12-13 mm aorta
+  const auto px = with->carm().project(inside).pixel;
+  ASSERT_TRUE(px.x() >= 0 && px.y() >= 0 && px.x() < kN && px.y() < kN);
+  const std::size_t i = static_cast<std::size_t>(px.y()) * kN + static_cast<std::size_t>(px.x());
+  ASSERT_GT(without->contrast_tau()[i], 0.0f);  // the arch itself is opacified there
+  EXPECT_NEAR(with->contrast_tau()[i], without->contrast_tau()[i], 1e-4);
+  // further up, outside the arch, the carotid does carry contrast
+  const auto up = with->carm().project(arch.vessels[5].centreline_m[5]).pixel;
+  ASSERT_TRUE(up.x() >= 0 && up.y() >= 0 && up.x() < kN && up.y() < kN);
+  EXPECT_GT(with->contrast_tau()[static_cast<std::size_t>(up.y()) * kN + static_cast<std::size_t>(up.x())], 0.05f);
 }
 
 TEST(Fluoroscope, QuantumNoiseScalesWithDoseAndFilterReducesIt) {

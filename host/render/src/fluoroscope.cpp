@@ -48,9 +48,20 @@ Fluoroscope::Fluoroscope(const Anatomy& anatomy, int width_px, int height_px, Fl
   }
   for (int v = 0; v < static_cast<int>(anatomy_.vessels.size()); ++v) {
     const Vessel& vs = anatomy_.vessels[v];
+    const std::size_t first = lumen_.size();
     append_polyline(lumen_, vs.centreline_m, vs.radius_m, 0.0);
     for (std::size_t i = 0; i + 1 < vs.centreline_m.size(); ++i) {
       lumen_node_.push_back(contrast_.sample_index(v, static_cast<int>(i)));
+    }
+    // segments of a branch that lie wholly inside its parent's lumen are the parent's blood:
+    // drawing them would count the junction twice (and show a branch's contrast there)
+    if (vs.parent >= 0) {
+      Anatomy parent_only;
+      parent_only.vessels.push_back(anatomy_.vessels[vs.parent]);
+      auto inside_parent = [&](const Eigen::Vector3d& p) { return locate(parent_only, p, 1.0).vessel == 0; };
+      for (std::size_t k = first; k < lumen_.size(); ++k) {
+        if (inside_parent(lumen_[k].a) && inside_parent(lumen_[k].b)) lumen_skip_.push_back(k);
+      }
     }
   }
   const std::size_t n = static_cast<std::size_t>(width_) * height_;
@@ -149,11 +160,16 @@ void Fluoroscope::form_dynamic(const FrameInput& in) {
   stats_.splat_pixels = 0;
   // contrast lumen: only segments that carry contrast are drawn
   double score = 0.0;
+  std::size_t skip = 0;
   for (std::size_t k = 0; k < lumen_.size(); ++k) {
     const int i = lumen_node_[k];
     // segment k joins graph nodes i and i + 1 of the same vessel
     const double c = 0.5 * (contrast_.concentration_at(i) + contrast_.concentration_at(i + 1));
     lumen_[k].mu_per_m = c > 1e-6 ? params_.contrast_mu_per_m * c : 0.0;
+    if (skip < lumen_skip_.size() && lumen_skip_[skip] == k) {
+      lumen_[k].mu_per_m = 0.0;
+      ++skip;
+    }
     score += lumen_[k].mu_per_m * (lumen_[k].b - lumen_[k].a).norm() * lumen_[k].radius_m;
   }
   stats_.splat_pixels += splat(*carm_, lumen_, tau_con_.data());

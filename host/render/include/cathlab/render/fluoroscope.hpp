@@ -134,6 +134,7 @@ class Fluoroscope {
 
   std::vector<TubeSegment> lumen_;      // all vessel segments; mu set per frame
   std::vector<int> lumen_node_;         // graph index of each segment's first sample
+  std::vector<std::size_t> lumen_skip_; // ascending: branch segments inside the parent lumen
   std::vector<TubeSegment> cath_;       // rebuilt per frame (capacity kept)
   std::vector<Eigen::Vector3d> scratch_pts_, scratch_band_;  // per-frame scratch, capacity kept
   std::vector<double> scratch_r_;
