@@ -1,4 +1,5 @@
 // the subcommand table: one line per subcommand, each implemented in its own *_cmd.cpp
+// (this file and host/app/CMakeLists.txt merge with git's union driver: keep one item per line)
 #include "command.hpp"
 
 namespace cathlab::app {
