@@ -6,7 +6,8 @@ add_library(cathlab_vessel STATIC
   src/tree.cpp
   src/index.cpp
   src/query.cpp
-)
+  src/scene.cpp
+  src/builtin.cpp)
 target_include_directories(cathlab_vessel PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_vessel PUBLIC Eigen3::Eigen)
 cathlab_warnings(cathlab_vessel)
