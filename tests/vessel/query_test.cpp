@@ -318,7 +318,7 @@ TEST(Query, StraightTubeDistanceAndCap) {
   EXPECT_NEAR(q.s_m, 0.03, 1e-13);
   EXPECT_FALSE(q.at_cap);
   EXPECT_NEAR(q.value, 0.5 * kAlpha * q.d_m * q.d_m, 1e-18);
-  EXPECT_LT((q.gradient - kAlpha * q.d_m * Eigen::Vector3d(0, 0.006, 0.002).normalized()).norm(), 1e-15);
+  EXPECT_LT((q.gradient - kAlpha * q.d_m * Eigen::Vector3d(0, 0.006, 0.002).normalized()).norm(), 1e-14 * kAlpha * q.d_m);
   // beyond the end: hemispherical cap about c(L)
   q = t.query({0.104, 0.003, 0.0}, 0.0);
   EXPECT_TRUE(q.at_cap);

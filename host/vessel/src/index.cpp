@@ -56,8 +56,10 @@ double box_dist2(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eige
   return e.squaredNorm();
 }
 
-double lower_bound(const Eigen::Vector3d& p, const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, double r_max) {
-  return std::sqrt(box_dist2(p, lo, hi)) - r_max;
+// true if no point of the box's tubes can beat best: dist(p, box) - r_max > best, without a sqrt
+bool prunable(const Eigen::Vector3d& p, const Node& nd, double best) {
+  const double t = best + nd.r_max;
+  return t < 0.0 || box_dist2(p, nd.lo, nd.hi) > t * t;
 }
 
 // g and its first two s-derivatives
@@ -82,6 +84,14 @@ GEval eval_g(const Centreline& line, int seg, double s, const Eigen::Vector3d& p
   out.gp = -nc - cp.dr;
   out.gpp = (cp.dc.squaredNorm() - nc * nc) / rho - n.dot(cp.ddc) - cp.ddr;
   return out;
+}
+
+// lower bound of g on a piece: distance to its chord less the chord deviation and r_max
+double piece_bound(const Eigen::Vector3d& p, const Piece& pc) {
+  const Eigen::Vector3d ab = pc.b - pc.a;
+  const double l2 = ab.squaredNorm();
+  const double t = l2 > 0 ? std::clamp((p - pc.a).dot(ab) / l2, 0.0, 1.0) : 0.0;
+  return (p - pc.a - t * ab).norm() - pc.dev - pc.r_max;
 }
 
 }  // namespace
@@ -123,6 +133,10 @@ Index Index::build(const std::vector<Vessel>& vessels) {
           pc.hi = pc.hi.cwiseMax(cp.c);
           pc.r_max = std::max(pc.r_max, cp.r);
         }
+        // the whole stretch leaves its chord by at most len^2/8 max|c''|
+        pc.a = line.eval_segment(k, pc.s0).c;
+        pc.b = line.eval_segment(k, pc.s1).c;
+        pc.dev = (pc.s1 - pc.s0) * (pc.s1 - pc.s0) / 8.0 * ddc_max * (1.0 + 1e-9) + 1e-12;
         const double pad = w * w / 8.0 * ddc_max * (1.0 + 1e-9) + 1e-12;
         pc.lo.array() -= pad;
         pc.hi.array() += pad;
@@ -175,10 +189,10 @@ Foot foot_on_piece(const Centreline& line, const Piece& pc, int vessel, const Ei
     if (e.gp < 0.0) lo = s; else hi = s;
     double sn = (e.gpp > 0.0) ? s - e.gp / e.gpp : 0.5 * (lo + hi);
     if (!(sn > lo && sn < hi)) sn = 0.5 * (lo + hi);
-    const double step = std::abs(sn - s);
+    // a newton step below rounding: s is converged (quadratically, so to about that step)
+    if (std::abs(sn - s) < tiny || hi - lo < tiny) break;
     s = sn;
     e = eval_g(line, pc.seg, s, p);
-    if (step < tiny || hi - lo < tiny) break;
   }
   f.s = s;
   f.g = e.g;
@@ -191,27 +205,26 @@ Foot nearest(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::V
   best.vessel = INT32_MAX;
   best.s = INFINITY;
   if (ix.pieces.empty()) return best;
+  int hinted = -1;
   if (hint && hint->vessel >= 0 && hint->vessel < static_cast<int>(vessels.size())) {
-    const int pi = ix.piece_at(hint->vessel, hint->s_m);
-    const Foot f = foot_on_piece(vessels[hint->vessel].line, ix.pieces[pi], hint->vessel, p);
+    hinted = ix.piece_at(hint->vessel, hint->s_m);
+    const Foot f = foot_on_piece(vessels[hint->vessel].line, ix.pieces[hinted], hint->vessel, p);
     if (better(f, best)) best = f;
   }
-  // best-first traversal with an explicit stack: nearer child popped first
-  struct Entry {
-    int node;
-    double lb;
-  };
-  Entry stack[128];
+  // depth-first traversal with an explicit stack, nearer child first; a node is pruned only
+  // if its bound strictly exceeds the best g, so ties stay in play for the (g, vessel, s) order
+  int stack[128];
   int top = 0;
-  stack[top++] = {0, lower_bound(p, ix.nodes[0].lo, ix.nodes[0].hi, ix.nodes[0].r_max)};
+  stack[top++] = 0;
   while (top > 0) {
-    const Entry en = stack[--top];
-    if (en.lb > best.g) continue;  // strict: ties stay in play for the (g, vessel, s) order
-    const Node& nd = ix.nodes[en.node];
+    const Node& nd = ix.nodes[stack[--top]];
+    if (prunable(p, nd, best.g)) continue;
     if (nd.count > 0) {
       for (int i = nd.first; i < nd.first + nd.count; ++i) {
-        const Piece& pc = ix.pieces[ix.order[i]];
-        if (lower_bound(p, pc.lo, pc.hi, pc.r_max) > best.g) continue;
+        const int pi = ix.order[i];
+        if (pi == hinted) continue;  // already evaluated, identically
+        const Piece& pc = ix.pieces[pi];
+        if (piece_bound(p, pc) > best.g) continue;
         const Foot f = foot_on_piece(vessels[pc.vessel].line, pc, pc.vessel, p);
         if (better(f, best)) best = f;
       }
@@ -219,14 +232,14 @@ Foot nearest(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::V
     }
     const Node& l = ix.nodes[nd.left];
     const Node& r = ix.nodes[nd.right];
-    const double ll = lower_bound(p, l.lo, l.hi, l.r_max), lr = lower_bound(p, r.lo, r.hi, r.r_max);
+    const double ll = box_dist2(p, l.lo, l.hi), lr = box_dist2(p, r.lo, r.hi);
     assert(top + 2 <= 128);
     if (ll <= lr) {
-      stack[top++] = {nd.right, lr};
-      stack[top++] = {nd.left, ll};
+      stack[top++] = nd.right;
+      stack[top++] = nd.left;
     } else {
-      stack[top++] = {nd.left, ll};
-      stack[top++] = {nd.right, lr};
+      stack[top++] = nd.left;
+      stack[top++] = nd.right;
     }
   }
   return best;

@@ -13,6 +13,8 @@ namespace cathlab::vessel::detail {
 // a short stretch [s0, s1] of one segment of one vessel
 struct Piece {
   Eigen::Vector3d lo, hi;  // box holding the centreline of the stretch [m]
+  Eigen::Vector3d a, b;    // chord: c(s0), c(s1) [m]
+  double dev = 0;          // bound on the centreline's distance from the chord [m]
   double r_max = 0;        // bound on r(s) over the stretch [m]
   int vessel = 0;
   int seg = 0;

@@ -1,0 +1,2 @@
+cathlab_benchmark(bench_vessel vessel_bench.cpp LIBS cathlab_vessel)
+cathlab_warnings(bench_vessel)
