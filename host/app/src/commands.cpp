@@ -4,10 +4,12 @@
 namespace cathlab::app {
 
 int demo_main(int argc, char** argv);
+int scene_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
       {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
+      {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
