@@ -3,6 +3,9 @@
 #include <cmath>
 #include <numbers>
 #include <random>
+#include <thread>
+
+#include <Eigen/Eigenvalues>
 
 #include <gtest/gtest.h>
 
@@ -184,6 +187,70 @@ TEST(Query, GradientAndHessianMatchFiniteDifferencesRandomTrees) {
     check_fd_on(Tree::build(def), seed, checked);
   }
   EXPECT_GT(checked, 800);
+}
+
+TEST(Query, GradientAndHessianMatchFiniteDifferencesBeyondCaps) {
+  // points beyond both free ends of the tapered bend: the hemispherical caps
+  const Tree t = Tree::build(s_bend());
+  const Centreline& line = t.vessel(0).line;
+  std::mt19937 rng(9);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  QueryOptions opt;
+  opt.alpha = kAlpha;
+  int caps = 0;
+  for (double s_end : {0.0, line.s_end()}) {
+    const CurvePoint cp = line.eval(s_end);
+    const Eigen::Vector3d out_dir = (s_end == 0.0 ? -1.0 : 1.0) * cp.dc.normalized();
+    for (int i = 0; i < 200; ++i) {
+      Eigen::Vector3d dir = Eigen::Vector3d(g(rng), g(rng), g(rng)).normalized();
+      if (dir.dot(out_dir) < 0.2) dir = (dir + out_dir).normalized();
+      const Eigen::Vector3d p = cp.c + cp.r * (0.5 + 1.5 * u(rng)) * dir;
+      const WallQuery q = t.query(p, 0.0, nullptr, opt);
+      if (!q.at_cap) continue;
+      EXPECT_NEAR(q.d_m, (p - cp.c).norm() - cp.r, 1e-15);  // the sphere about the end point
+      const FdResult r = fd_check(t, p, 0.0, opt, 1e-7);
+      if (!r.checked) continue;
+      ++caps;
+      EXPECT_LE(r.grad_err, r.grad_tol) << p.transpose();
+      EXPECT_LE(r.hess_err, r.hess_tol) << p.transpose();
+    }
+  }
+  EXPECT_GT(caps, 100);
+}
+
+TEST(Query, GaussNewtonHessianIsPositiveSemidefinite) {
+  const Tree t = Tree::build(s_bend());
+  QueryOptions opt;
+  opt.alpha = kAlpha;
+  opt.hessian = HessianForm::gauss_newton;
+  std::mt19937 rng(4);
+  int outside = 0;
+  for (const auto& p : points_near_wall(t, rng, 200, 0.0005, 0.004)) {
+    const WallQuery q = t.query(p, 0.0, nullptr, opt);
+    if (q.inside) continue;  // drawn beside one stretch, inside another
+    ++outside;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(q.hessian);
+    EXPECT_GE(es.eigenvalues().minCoeff(), -1e-12 * kAlpha);
+    EXPECT_NEAR(es.eigenvalues().maxCoeff(), kAlpha, 1e-9 * kAlpha);
+  }
+  EXPECT_GT(outside, 150);
+}
+
+TEST(Query, ConcurrentQueriesMatchSerialOnes) {
+  // the tree has no mutable state: two threads querying at once get the serial answers
+  const Tree t = Tree::build(testing::random_tree_def(51, 12));
+  std::mt19937 rng(51);
+  const auto pts = points_near_wall(t, rng, 4000, -0.003, 0.003);
+  std::vector<double> serial(pts.size()), par(pts.size());
+  for (size_t i = 0; i < pts.size(); ++i) serial[i] = t.query(pts[i], 0.0005).d_m;
+  auto work = [&](size_t first) {
+    for (size_t i = first; i < pts.size(); i += 2) par[i] = t.query(pts[i], 0.0005).d_m;
+  };
+  std::thread a(work, 0), b(work, 1);
+  a.join();
+  b.join();
+  EXPECT_EQ(serial, par);
 }
 
 TEST(Query, PaperHessianIsTheFrozenFootPointOneAndDiffersFromFd) {

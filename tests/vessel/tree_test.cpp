@@ -105,8 +105,8 @@ TEST(Tree, BadDefinitionsNameTheField) {
     TreeDef def;
     def.vessels.push_back(straight("a", {0, 0, 0}, {0.1, 0, 0}, 0.01));
     def.vessels.push_back(straight("b", {0, 0, 0}, {0.0, 0.1, 0}, 0.01));
-    def.vessels[0].parent = "b";
-    def.vessels[1].parent = "a";
+    def.vessels[0].parent = def.vessels[1].name;
+    def.vessels[1].parent = def.vessels[0].name;
     EXPECT_NE(build_error(def).find("cycle"), std::string::npos);
   }
   {

@@ -56,6 +56,10 @@ WallQuery Tree::query(const Eigen::Vector3d& p_W, double catheter_radius_m, cons
   const Eigen::Vector3d& n = out.normal_W;
   out.value = 0.5 * alpha * d * d;     // eq. 4
   out.gradient = alpha * d * n;        // eq. 5
+  if (opt.hessian == HessianForm::gauss_newton) {
+    out.hessian = alpha * n * n.transpose();
+    return out;
+  }
   const double rho_s = std::max(rho, 1e-12);  // p on the centreline with R > r: keep it finite
   const Eigen::Matrix3d P = Eigen::Matrix3d::Identity() - n * n.transpose();
   Eigen::Matrix3d Hd = P / rho_s;      // foot point held fixed: this is eq. 6

@@ -96,7 +96,12 @@ struct Hint {
   double s_m = 0;
 };
 
-enum class HessianForm { exact, paper_eq6 };
+// which Hessian the query returns for d > 0
+enum class HessianForm {
+  exact,         // alpha (n n^T + d H_d): the derivative of eq. 5 (finite-difference exact)
+  paper_eq6,     // eq. 6: foot point held fixed, alpha (n n^T + d (I - n n^T)/|p - q|)
+  gauss_newton,  // alpha n n^T: always positive semidefinite (for a solver that needs it)
+};
 
 struct QueryOptions {
   double alpha = 1.0;  // [N/m^2] (potential per unit catheter length: [J/m])
