@@ -142,13 +142,18 @@ SceneDef aortic_arch_scene(ArchType type) {
 
   const Eigen::Vector3d desc_top = arch_point(std::numbers::pi);
   const double desc_len = 156 * kMm;  // 1-D network model "thoracic aorta L 156" (REFERENCES 3.3, SIM)
-  const Eigen::Vector3d diaphragm = desc_top - desc_len * z;
-  vs.push_back(straight("descending_aorta", desc_top, diaphragm, 12.35 * kMm, 12.15 * kMm, "aortic_arch"));
+  // the descending aorta drifts 26 mm towards the midline on its way to the diaphragm, and the
+  // abdominal aorta 5 mm more and 8 mm anterior (assumed: it lies just left of the spine)
+  const Eigen::Vector3d diaphragm = desc_top + Eigen::Vector3d(-26 * kMm, 0, -desc_len);
+  const Eigen::Vector3d desc_mid = desc_top + Eigen::Vector3d(-9 * kMm, 0, -0.5 * desc_len);
   // abdominal aorta: 130 mm diaphragm to bifurcation is assumed (femoral-to-arch distance is not
   // in REFERENCES, section 6 item 6); bifurcation diameter 15.0 mm: infrarenal aorta by
   // ultrasound, men (JRRS, REFERENCES 3.4; the angiographic 18.7 mm includes magnification)
   const double abd_len = 130 * kMm;
-  const Eigen::Vector3d bif = diaphragm - abd_len * z;
+  const Eigen::Vector3d bif = diaphragm + Eigen::Vector3d(-5 * kMm, -8 * kMm, -abd_len);
+  const Eigen::Vector3d abd_dir = (bif - diaphragm).normalized();
+  vs.push_back({"descending_aorta", {desc_top, desc_mid, diaphragm}, {12.35 * kMm, 12.25 * kMm, 12.15 * kMm}, -z,
+                abd_dir, "aortic_arch", Flow::along_s});
   vs.push_back(straight("abdominal_aorta", diaphragm, bif, 12.15 * kMm, 7.5 * kMm, "descending_aorta"));
 
   // --- great vessels. the BCT origin sits below the top of the arch by k LCCA diameters,
