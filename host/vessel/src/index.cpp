@@ -94,6 +94,17 @@ double piece_bound(const Eigen::Vector3d& p, const Piece& pc) {
   return (p - pc.a - t * ab).norm() - pc.dev - pc.r_max;
 }
 
+// g and g' at a piece end from the stored end values (same numbers eval_g would produce)
+GEval end_g(const Eigen::Vector3d& c, const Eigen::Vector3d& dc, double r, double dr, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d e = p - c;
+  const double rho = e.norm();
+  GEval out;
+  out.g = rho - r;
+  out.gp = rho < 1e-15 ? -dr : -Eigen::Vector3d(e / rho).dot(dc) - dr;
+  out.gpp = 0;
+  return out;
+}
+
 }  // namespace
 
 Index Index::build(const std::vector<Vessel>& vessels) {
@@ -134,8 +145,15 @@ Index Index::build(const std::vector<Vessel>& vessels) {
           pc.r_max = std::max(pc.r_max, cp.r);
         }
         // the whole stretch leaves its chord by at most len^2/8 max|c''|
-        pc.a = line.eval_segment(k, pc.s0).c;
-        pc.b = line.eval_segment(k, pc.s1).c;
+        const CurvePoint q0 = line.eval_segment(k, pc.s0), q1 = line.eval_segment(k, pc.s1);
+        pc.a = q0.c;
+        pc.b = q1.c;
+        pc.dc0 = q0.dc;
+        pc.dc1 = q1.dc;
+        pc.r0 = q0.r;
+        pc.r1 = q1.r;
+        pc.dr0 = q0.dr;
+        pc.dr1 = q1.dr;
         pc.dev = (pc.s1 - pc.s0) * (pc.s1 - pc.s0) / 8.0 * ddc_max * (1.0 + 1e-9) + 1e-12;
         const double pad = w * w / 8.0 * ddc_max * (1.0 + 1e-9) + 1e-12;
         pc.lo.array() -= pad;
@@ -166,8 +184,8 @@ Foot foot_on_piece(const Centreline& line, const Piece& pc, int vessel, const Ei
   Foot f;
   f.vessel = vessel;
   f.seg = pc.seg;
-  const GEval a = eval_g(line, pc.seg, pc.s0, p);
-  const GEval b = eval_g(line, pc.seg, pc.s1, p);
+  const GEval a = end_g(pc.a, pc.dc0, pc.r0, pc.dr0, p);
+  const GEval b = end_g(pc.b, pc.dc1, pc.r1, pc.dr1, p);
   if (a.gp >= 0.0 || b.gp <= 0.0) {
     // no bracketed stationary point: the minimum of a unimodal stretch is an end
     f.endpoint = true;

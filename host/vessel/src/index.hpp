@@ -16,6 +16,9 @@ struct Piece {
   Eigen::Vector3d a, b;    // chord: c(s0), c(s1) [m]
   double dev = 0;          // bound on the centreline's distance from the chord [m]
   double r_max = 0;        // bound on r(s) over the stretch [m]
+  // curve at both ends, so the end tests of a query need no polynomial evaluation
+  Eigen::Vector3d dc0, dc1;  // c'(s0), c'(s1)
+  double r0 = 0, r1 = 0, dr0 = 0, dr1 = 0;
   int vessel = 0;
   int seg = 0;
   double s0 = 0, s1 = 0;   // [m]
