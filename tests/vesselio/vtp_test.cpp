@@ -3,6 +3,7 @@
 #include "cathlab/vesselio/vtp.hpp"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -177,6 +178,36 @@ TEST(Vtp, MalformedFilesGiveClearErrors) {
 
   // missing file
   EXPECT_THROW((void)read_vtp("/nonexistent/x.vtp"), vessel::Error);
+}
+
+TEST(Vtp, MutatedFilesNeverCrash) {
+  // random byte edits and truncations of valid files: each parse either succeeds or throws
+  // vessel::Error; nothing else escapes (run under CATHLAB_SANITIZE for memory errors)
+  const auto tree = small_tree_cm();
+  std::mt19937 rng(77);
+  int errors = 0, parsed = 0;
+  for (Encoding enc : {Encoding::ascii, Encoding::inline_base64, Encoding::appended_base64, Encoding::appended_raw}) {
+    for (bool z : {false, true}) {
+      WriterOptions o;
+      o.encoding = enc;
+      o.compress = z;
+      const std::string good = testing::write_vtp(tree, o);
+      for (int trial = 0; trial < 150; ++trial) {
+        std::string bad = good;
+        const int edits = 1 + static_cast<int>(rng() % 4);
+        for (int e = 0; e < edits; ++e) bad[rng() % bad.size()] = static_cast<char>(rng() & 0xff);
+        if (trial % 5 == 0) bad.resize(rng() % bad.size());
+        try {
+          (void)parse_vtp(bad);
+          ++parsed;
+        } catch (const vessel::Error&) {
+          ++errors;
+        }
+      }
+    }
+  }
+  EXPECT_GT(errors, 300);
+  EXPECT_EQ(errors + parsed, 8 * 150);
 }
 
 }  // namespace

@@ -190,7 +190,10 @@ std::string inflate_blocks(const std::string& header, std::string_view blocks, c
   for (uint64_t b = 0; b < nb; ++b) {
     const uint64_t cs = read_uint(header.data() + (3 + b) * L.hs, L);
     const uint64_t us = (b + 1 == nb && lbs != 0) ? lbs : bs;
-    if (pos + cs > blocks.size()) throw Error(what + ": compressed block " + std::to_string(b) + " ends early");
+    if (cs > blocks.size() - pos) throw Error(what + ": compressed block " + std::to_string(b) + " ends early");
+    // zlib expands at most ~1032:1; anything beyond is a corrupt header, not data
+    if (us > 1032 * cs + 64 || us > (uint64_t(1) << 31))
+      throw Error(what + ": block " + std::to_string(b) + " claims an implausible size");
     std::string buf(us, '\0');
     uLongf dlen = static_cast<uLongf>(us);
     const int rc = uncompress(reinterpret_cast<Bytef*>(buf.data()), &dlen,
@@ -207,11 +210,12 @@ std::string raw_block(std::string_view data, size_t off, const Layout& L, const 
   if (off + L.hs > data.size()) throw Error(what + ": offset beyond the appended data");
   const uint64_t h0 = read_uint(data.data() + off, L);
   if (!L.compressed) {
-    if (off + L.hs + h0 > data.size()) throw Error(what + ": array ends beyond the appended data");
+    if (h0 > data.size() - off - L.hs) throw Error(what + ": array ends beyond the appended data");
     return std::string(data.substr(off + L.hs, h0));
   }
+  if (h0 > data.size()) throw Error(what + ": implausible block count");
   const size_t hbytes = (3 + h0) * L.hs;
-  if (h0 > (1u << 30) || off + hbytes > data.size()) throw Error(what + ": compression header ends early");
+  if (hbytes > data.size() - off) throw Error(what + ": compression header ends early");
   const std::string header(data.substr(off, hbytes));
   return inflate_blocks(header, data.substr(off + hbytes), L, what);
 }
@@ -222,6 +226,7 @@ std::string b64_block(std::string_view s, size_t off, const Layout& L, const std
     const size_t hc = b64_len(L.hs);
     const std::string h = b64_decode(s, off, hc, what);
     const uint64_t n = read_uint(h.data(), L);
+    if (n > s.size()) throw Error(what + ": array longer than the data");
     if (hc >= 1 && off + hc <= s.size() && s[off + hc - 1] == '=') {
       // header encoded on its own
       return b64_decode(s, off + hc, b64_len(n), what).substr(0, n);
@@ -230,12 +235,13 @@ std::string b64_block(std::string_view s, size_t off, const Layout& L, const std
   }
   const std::string h3 = b64_decode(s, off, b64_len(3 * L.hs), what);
   const uint64_t nb = read_uint(h3.data(), L);
-  if (nb > (1u << 30)) throw Error(what + ": implausible block count");
+  if (nb > s.size()) throw Error(what + ": implausible block count");
   const size_t hbytes = (3 + nb) * L.hs;
   const size_t hc = b64_len(hbytes);
   const std::string header = b64_decode(s, off, hc, what).substr(0, hbytes);
   uint64_t total = 0;
   for (uint64_t b = 0; b < nb; ++b) total += read_uint(header.data() + (3 + b) * L.hs, L);
+  if (total > s.size()) throw Error(what + ": compressed sizes exceed the data");
   if (hbytes % 3 == 0 || s[off + hc - 1] == '=') {
     const std::string blocks = b64_decode(s, off + hc, std::min(b64_len(total), s.size() - std::min(s.size(), off + hc)), what);
     return inflate_blocks(header, blocks, L, what);
