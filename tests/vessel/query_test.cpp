@@ -470,6 +470,16 @@ TEST(Query, HintGivesBitIdenticalResults) {
   EXPECT_EQ(t.query(pts[0], 0.0, &bad).d_m, t.query(pts[0], 0.0).d_m);
 }
 
+TEST(Query, NonFinitePointIsReportedNotCrashed) {
+  const Tree t = Tree::build(y_tube());
+  const WallQuery q = t.query(Eigen::Vector3d(NAN, 0, 0), 0.001);
+  EXPECT_EQ(q.vessel, -1);
+  EXPECT_FALSE(q.inside);
+  EXPECT_EQ(q.value, 0.0);
+  EXPECT_EQ(q.gradient.norm(), 0.0);
+  EXPECT_EQ(t.distance(Eigen::Vector3d(0, INFINITY, 0), 0.0), INFINITY);
+}
+
 TEST(Query, NoNaNOnTheCentreline) {
   TreeDef def;
   def.vessels.push_back(straight("tube", {0, 0, 0}, {0.1, 0, 0}, 0.002, 0.002));

@@ -27,13 +27,19 @@ WallQuery Tree::query(const Eigen::Vector3d& p_W, double catheter_radius_m, cons
 }
 
 double Tree::distance(const Eigen::Vector3d& p_W, double catheter_radius_m, const Hint* hint) const {
+  if (vessels_.empty() || !p_W.allFinite()) return INFINITY;
   return detail::nearest(vessels_, *index_, p_W, hint).g + catheter_radius_m;
 }
 
 WallQuery Tree::query(const Eigen::Vector3d& p_W, double catheter_radius_m, const Hint* hint,
                       const QueryOptions& opt) const {
   WallQuery out;
-  if (vessels_.empty()) return out;
+  // a non-finite point (a diverged solver) gets "no vessel" and no force rather than a crash
+  if (vessels_.empty() || !p_W.allFinite() || !std::isfinite(catheter_radius_m)) {
+    out.inside = false;
+    out.d_m = INFINITY;
+    return out;
+  }
   const detail::Foot f = detail::nearest(vessels_, *index_, p_W, hint);
   const Vessel& v = vessels_[f.vessel];
   const CurvePoint cp = v.line.eval_segment(f.seg, f.s);

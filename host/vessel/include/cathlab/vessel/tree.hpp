@@ -150,7 +150,8 @@ class Tree {
   Tree(const Tree&);
   Tree& operator=(const Tree&);
 
-  // the wall query (thread-safe, allocation-free); hint may be null
+  // the wall query (thread-safe, allocation-free); hint may be null. A non-finite p returns
+  // vessel = -1, d_m = +inf, inside = false and zero value / gradient / Hessian.
   WallQuery query(const Eigen::Vector3d& p_W, double catheter_radius_m, const Hint* hint = nullptr) const;
   WallQuery query(const Eigen::Vector3d& p_W, double catheter_radius_m, const Hint* hint,
                   const QueryOptions& options) const;
