@@ -219,6 +219,43 @@ TEST(Query, GradientAndHessianMatchFiniteDifferencesBeyondCaps) {
   EXPECT_GT(caps, 100);
 }
 
+TEST(Query, PotentialIsC1AcrossTheWall) {
+  // on the wall (d = 0) P is C1: the gradient vanishes and a central difference of P across the
+  // wall is alpha h / 4 along the normal (half the quadratic side), so |fd - grad| <= alpha h
+  const Tree t = Tree::build(s_bend());
+  std::mt19937 rng(12);
+  std::uniform_real_distribution<double> u(0.05, 0.95);
+  std::uniform_real_distribution<double> ang(0.0, 2 * std::numbers::pi);
+  QueryOptions opt;
+  opt.alpha = kAlpha;
+  const double R = 0.0005, h = 1e-7;
+  int on_wall = 0;
+  for (int i = 0; i < 300; ++i) {
+    const Centreline& line = t.vessel(0).line;
+    const CurvePoint cp = line.eval(line.s_end() * u(rng));
+    const Eigen::Vector3d tan = cp.dc.normalized();
+    const Eigen::Vector3d e1 = tan.unitOrthogonal(), e2 = tan.cross(e1);
+    const double a = ang(rng);
+    // a point at distance r - R from the axis, then projected onto d = 0 by two newton steps
+    Eigen::Vector3d p = cp.c + (cp.r - R) * (std::cos(a) * e1 + std::sin(a) * e2);
+    for (int k = 0; k < 2; ++k) {
+      const WallQuery q = t.query(p, R);
+      p -= q.d_m * q.normal_W;
+    }
+    const WallQuery q = t.query(p, R, nullptr, opt);
+    if (std::abs(q.d_m) > 1e-12) continue;
+    ++on_wall;
+    EXPECT_LE(q.gradient.norm(), kAlpha * 1e-12);
+    for (int k = 0; k < 3; ++k) {
+      Eigen::Vector3d e = Eigen::Vector3d::Zero();
+      e[k] = h;
+      const double fd = (t.query(p + e, R, nullptr, opt).value - t.query(p - e, R, nullptr, opt).value) / (2 * h);
+      EXPECT_LE(std::abs(fd - q.gradient[k]), kAlpha * h) << p.transpose();
+    }
+  }
+  EXPECT_GT(on_wall, 250);
+}
+
 TEST(Query, GaussNewtonHessianIsPositiveSemidefinite) {
   const Tree t = Tree::build(s_bend());
   QueryOptions opt;
