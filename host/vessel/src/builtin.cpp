@@ -3,6 +3,7 @@
 #include "cathlab/vessel/builtin.hpp"
 
 #include <cmath>
+#include <cstdlib>
 #include <numbers>
 
 #include <Eigen/Geometry>
