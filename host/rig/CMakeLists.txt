@@ -1,0 +1,25 @@
+# cathlab_rig: the host side of the rig wire — byte ports (libserialport, POSIX tty/pty), the
+# link (handshake, reader thread, reconnect, statistics), calibration, the simulated rig,
+# recordings. No SDL, no physics.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
+
+add_library(cathlab_rig STATIC
+  src/port_posix.cpp
+  src/port_serial.cpp
+  src/port_open.cpp
+  src/pty.cpp
+  src/link.cpp
+  src/rig_state.cpp
+  src/calibration.cpp
+  src/calibration_io.cpp
+  src/sim_device.cpp
+  src/sim_rig.cpp
+  src/motion.cpp
+  src/recording.cpp)
+target_include_directories(cathlab_rig PUBLIC include PRIVATE src)
+target_link_libraries(cathlab_rig PUBLIC cathlab_shared Threads::Threads
+                      PRIVATE PkgConfig::LIBSERIALPORT nlohmann_json::nlohmann_json)
+cathlab_warnings(cathlab_rig)

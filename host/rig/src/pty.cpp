@@ -1,0 +1,61 @@
+#include "cathlab/rig/pty.hpp"
+
+#include <fcntl.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+
+#include "cathlab/rig/port.hpp"
+
+namespace cathlab::rig {
+
+Pty::Pty() {
+  master_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
+  if (master_ < 0) throw PortError(std::string("posix_openpt: ") + std::strerror(errno));
+  char name[128];
+  if (::grantpt(master_) != 0 || ::unlockpt(master_) != 0 || ::ptsname_r(master_, name, sizeof name) != 0) {
+    const std::string e = std::strerror(errno);
+    close();
+    throw PortError("pty setup: " + e);
+  }
+  slave_path_ = name;
+  slave_hold_ = ::open(name, O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (slave_hold_ < 0) {
+    const std::string e = std::strerror(errno);
+    close();
+    throw PortError(slave_path_ + ": " + e);
+  }
+  termios tio{};
+  ::tcgetattr(slave_hold_, &tio);
+  ::cfmakeraw(&tio);
+  tio.c_cc[VMIN] = 0;
+  tio.c_cc[VTIME] = 0;
+  ::tcsetattr(slave_hold_, TCSANOW, &tio);
+  ::fcntl(master_, F_SETFL, ::fcntl(master_, F_GETFL) | O_NONBLOCK);
+}
+
+Pty::~Pty() { close(); }
+
+void Pty::close() {
+  if (slave_hold_ >= 0) ::close(slave_hold_);
+  if (master_ >= 0) ::close(master_);
+  slave_hold_ = -1;
+  master_ = -1;
+}
+
+void update_symlink(const std::string& link, const std::string& target) {
+  const std::string tmp = link + ".tmp";
+  ::unlink(tmp.c_str());
+  if (::symlink(target.c_str(), tmp.c_str()) != 0) {
+    throw PortError("symlink " + tmp + ": " + std::strerror(errno));
+  }
+  if (::rename(tmp.c_str(), link.c_str()) != 0) {
+    throw PortError("rename " + tmp + " -> " + link + ": " + std::strerror(errno));
+  }
+}
+
+}  // namespace cathlab::rig

@@ -1,0 +1,321 @@
+// link over a pty pair against the simulated rig: handshake, streaming, gaps, CRC errors,
+// stalls, unplug / replug, power cycles, garbage. Every accepted sample is checked against
+// what the device sent under its seq, and the tracked motion against the motion applied.
+#include "cathlab/rig/link.hpp"
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "cathlab/rig/rig_state.hpp"
+#include "cathlab/rig/sim_rig.hpp"
+#include "cathlab/wire/protocol_version.hpp"
+#include "rig_test_util.hpp"
+
+namespace cathlab::rig {
+namespace {
+
+using test::wait_until;
+
+class LinkTest : public ::testing::Test {
+ protected:
+  void start(SimRigConfig sc = {}, LinkConfig lc = {}) {
+    sim_ = std::make_unique<SimRig>(std::move(sc));
+    truth_.attach(*sim_);
+    sim_->start();
+    lc.open = test::sim_opener(*sim_);
+    link_ = std::make_unique<Link>(std::move(lc));
+    link_->start();
+  }
+  void TearDown() override {
+    if (link_) link_->stop();
+    if (sim_) sim_->stop();
+  }
+  // pops everything queued; counts samples that differ from the device's frame
+  void drain() {
+    RigSample s;
+    while (link_->pop(s)) {
+      if (!truth_.matches(s)) ++wrong_;
+      received_.push_back(s);
+      tracker_.apply(s);
+    }
+  }
+  bool drain_until(const std::function<bool()>& pred, int timeout_ms = 5000) {
+    return wait_until([&] {
+      drain();
+      return pred();
+    }, timeout_ms);
+  }
+  bool streaming_frames(std::size_t n) {
+    const std::size_t target = received_.size() + n;
+    return drain_until([&] { return received_.size() >= target; });
+  }
+  // missing seqs between the first and last accepted sample of one epoch
+  std::uint64_t missing_in(std::uint32_t epoch) const {
+    std::set<std::uint32_t> seqs;
+    for (const auto& s : received_) {
+      if (s.epoch == epoch) seqs.insert(s.seq);
+    }
+    if (seqs.empty()) return 0;
+    return (*seqs.rbegin() - *seqs.begin() + 1) - seqs.size();
+  }
+
+  std::unique_ptr<SimRig> sim_;
+  std::unique_ptr<Link> link_;
+  test::Truth truth_;
+  RigTracker tracker_;
+  std::vector<RigSample> received_;
+  int wrong_{0};
+};
+
+TEST_F(LinkTest, HandshakeReadsDeviceInfoAndSetsTheRate) {
+  LinkConfig lc;
+  lc.rate_hz = 500;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(20)) << link_->stats().last_error;
+  const LinkStats st = link_->stats();
+  EXPECT_EQ(st.state, LinkState::kStreaming);
+  ASSERT_TRUE(st.have_info);
+  EXPECT_STREQ(st.info.board_id, "cathlab-sim");
+  EXPECT_EQ(st.info.protocol_version, wire::kProtocolVersion);
+  EXPECT_EQ(st.connects, 1u);
+  // the rate request took effect: later frames report a 2 ms period
+  EXPECT_EQ(received_.back().sample_period_us, 2000u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, StreamsMotionInPhysicalUnits) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(12345, -678, 40);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 12345; }));
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().twist_counts == -678; }));
+  const Calibration& cal = tracker_.calibration();
+  EXPECT_DOUBLE_EQ(tracker_.state().insertion.value, 12345 * cal.insertion.scale);
+  EXPECT_DOUBLE_EQ(tracker_.state().twist.value, -678 * cal.twist.scale);
+  EXPECT_EQ(link_->stats().lost, 0u);
+  EXPECT_EQ(link_->stats().errors(), 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, RefusesADeviceWithAnUnknownProtocolVersion) {
+  SimRigConfig sc;
+  sc.device.protocol_version = wire::kProtocolVersion + 1;
+  start(sc);
+  ASSERT_TRUE(wait_until([&] { return link_->state() == LinkState::kIncompatible; }));
+  const LinkStats st = link_->stats();
+  EXPECT_NE(st.last_error.find("newer than this host"), std::string::npos) << st.last_error;
+  EXPECT_NE(st.last_error.find("protocol " + std::to_string(wire::kProtocolVersion + 1)), std::string::npos);
+  drain();
+  EXPECT_TRUE(received_.empty());
+}
+
+TEST_F(LinkTest, CountsEverySequenceGap) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->set_faults({0.05, 0.0, 7});
+  sim_->step(5000, 3000, 300);
+  ASSERT_TRUE(streaming_frames(400));
+  sim_->set_faults({});
+  ASSERT_TRUE(streaming_frames(20));
+  const LinkStats st = link_->stats();
+  EXPECT_GT(st.lost, 0u);
+  EXPECT_EQ(st.lost, missing_in(received_.back().epoch));
+  // each missing frame was one the device dropped
+  const auto truth = truth_.snapshot();
+  std::uint64_t dropped_in_range = 0;
+  for (std::uint32_t q = received_.front().seq; q <= received_.back().seq; ++q) {
+    if (truth.at(q).fate == FrameFate::kDropped) ++dropped_in_range;
+  }
+  EXPECT_EQ(st.lost, dropped_in_range);
+  EXPECT_EQ(st.errors(), 0u);
+  EXPECT_EQ(wrong_, 0);
+  EXPECT_EQ(tracker_.state().insertion_counts, 5000);
+  EXPECT_EQ(tracker_.state().twist_counts, 3000);
+}
+
+TEST_F(LinkTest, RejectsCorruptedFramesAndCountsThem) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->set_faults({0.0, 0.05, 11});
+  sim_->step(-7000, 2500, 300);
+  ASSERT_TRUE(streaming_frames(400));
+  sim_->set_faults({});
+  ASSERT_TRUE(streaming_frames(20));
+  const LinkStats st = link_->stats();
+  EXPECT_GT(st.crc_errors + st.cobs_errors, 0u);
+  EXPECT_EQ(st.lost, missing_in(received_.back().epoch));
+  // every corrupted frame is missing, plus at most one neighbour each (a hit delimiter)
+  const auto truth = truth_.snapshot();
+  std::uint64_t corrupted = 0;
+  for (std::uint32_t q = received_.front().seq; q <= received_.back().seq; ++q) {
+    if (truth.at(q).fate == FrameFate::kCorrupted) ++corrupted;
+  }
+  EXPECT_GE(st.lost, corrupted);
+  EXPECT_LE(st.lost, 2 * corrupted);
+  EXPECT_EQ(wrong_, 0);
+  EXPECT_EQ(tracker_.state().insertion_counts, -7000);
+  EXPECT_EQ(tracker_.state().twist_counts, 2500);
+}
+
+TEST_F(LinkTest, ReconnectsAfterUnplugAndHoldsTheState) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(1000, 200, 10);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 1000; }));
+  const std::uint32_t epoch0 = received_.back().epoch;
+  sim_->unplug(300, /*power_cycle=*/false);
+  ASSERT_TRUE(wait_until([&] { return sim_->unplugged(); }));
+  ASSERT_TRUE(wait_until([&] { return link_->state() != LinkState::kStreaming; }));
+  // motion while unplugged is not seen: the state holds and does not jump at reconnect
+  sim_->step(500, 500, 1);
+  ASSERT_TRUE(drain_until([&] { return !received_.empty() && received_.back().epoch != epoch0; }, 8000))
+      << link_->stats().last_error;
+  EXPECT_EQ(tracker_.state().insertion_counts, 1000);
+  EXPECT_EQ(tracker_.state().twist_counts, 200);
+  sim_->step(300, -50, 10);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 1300; }));
+  EXPECT_EQ(tracker_.state().twist_counts, 150);
+  const LinkStats st = link_->stats();
+  EXPECT_GE(st.disconnects, 1u);
+  EXPECT_EQ(st.connects, 2u);
+  EXPECT_EQ(tracker_.rezeros(), 1u);
+  EXPECT_EQ(tracker_.discontinuities(), 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, ReconnectsAfterAPowerCycleWithoutAJump) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(40000, -9000, 20);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 40000; }));
+  sim_->unplug(200, /*power_cycle=*/true);
+  ASSERT_TRUE(wait_until([&] { return sim_->unplugged(); }));
+  ASSERT_TRUE(drain_until([&] { return link_->stats().connects == 2 && !received_.empty() && received_.back().seq > 5 &&
+                                       received_.back().epoch > received_.front().epoch; }, 8000));
+  // the device restarted from zero counts; the host continues from the held state
+  EXPECT_EQ(tracker_.state().insertion_counts, 40000);
+  EXPECT_EQ(tracker_.state().twist_counts, -9000);
+  sim_->step(-100, 100, 5);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 39900; }));
+  EXPECT_EQ(tracker_.state().twist_counts, -8900);
+}
+
+TEST_F(LinkTest, DetectsAStallAndRecovers) {
+  LinkConfig lc;
+  lc.stall_timeout_ms = 100;
+  lc.stall_reconnect_ms = 5000;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->stall(400);
+  ASSERT_TRUE(wait_until([&] { return link_->state() == LinkState::kStalled; }));
+  sim_->step(800, 0, 1);  // the device keeps counting during the stall
+  ASSERT_TRUE(drain_until([&] { return link_->state() == LinkState::kStreaming && tracker_.state().insertion_counts == 800; }));
+  const LinkStats st = link_->stats();
+  EXPECT_EQ(st.stalls, 1u);
+  EXPECT_EQ(st.disconnects, 0u);
+  EXPECT_EQ(st.gaps, 1u);
+  EXPECT_EQ(st.lost, missing_in(received_.back().epoch));
+  EXPECT_GT(st.lost, 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, ReopensThePortAfterALongStall) {
+  LinkConfig lc;
+  lc.stall_timeout_ms = 50;
+  lc.stall_reconnect_ms = 200;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->stall(600);
+  ASSERT_TRUE(drain_until([&] { return link_->stats().connects >= 2 && link_->state() == LinkState::kStreaming; }, 8000));
+  ASSERT_TRUE(streaming_frames(10));
+  const LinkStats st = link_->stats();
+  EXPECT_GE(st.stalls, 1u);
+  EXPECT_GE(st.disconnects, 1u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, SurvivesGarbageFromTheRig) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  for (int k = 0; k < 5; ++k) {
+    sim_->garbage(3000);
+    sim_->step(1000, -1000, 20);
+    ASSERT_TRUE(streaming_frames(30));
+  }
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 5000; }));
+  EXPECT_EQ(tracker_.state().twist_counts, -5000);
+  const LinkStats st = link_->stats();
+  EXPECT_GT(st.errors(), 0u);
+  EXPECT_EQ(st.connects, 1u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, FollowsADeviceResetWhileConnected) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(2500, 0, 5);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 2500; }));
+  sim_->reset_device();  // counters and seq restart; DeviceInfo says it is not streaming
+  ASSERT_TRUE(drain_until([&] { return link_->stats().restarts == 1; }));
+  ASSERT_TRUE(streaming_frames(10));
+  EXPECT_EQ(tracker_.state().insertion_counts, 2500);
+  sim_->step(10, 0, 1);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 2510; }));
+}
+
+TEST_F(LinkTest, HostSideStopAndRestart) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  link_->stop();
+  EXPECT_EQ(link_->state(), LinkState::kStopped);
+  drain();
+  link_->start();
+  ASSERT_TRUE(streaming_frames(10));
+  EXPECT_EQ(link_->stats().connects, 2u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST(LinkNoDevice, CountsHandshakeFailuresOnASilentPort) {
+  Pty silent;  // a pty nobody answers on
+  LinkConfig lc;
+  lc.handshake_timeout_ms = 20;
+  lc.handshake_attempts = 2;
+  const std::string path = silent.slave_path();
+  lc.open = [path] { return std::make_unique<PosixPort>(path); };
+  Link link(lc);
+  link.start();
+  ASSERT_TRUE(wait_until([&] { return link.stats().handshake_failures >= 2; }));
+  link.stop();
+  const LinkStats st = link.stats();
+  EXPECT_NE(st.last_error.find("no DeviceInfo"), std::string::npos) << st.last_error;
+  EXPECT_EQ(st.connects, 0u);
+}
+
+TEST(LinkNoDevice, CountsOpenFailures) {
+  LinkConfig lc;
+  lc.reconnect_interval_ms = 5;
+  lc.open = []() -> std::unique_ptr<BytePort> { throw PortError("/dev/ttyNOPE: No such file or directory"); };
+  Link link(lc);
+  link.start();
+  ASSERT_TRUE(wait_until([&] { return link.stats().open_failures >= 3; }));
+  EXPECT_EQ(link.state(), LinkState::kDown);
+  link.stop();
+  EXPECT_NE(link.stats().last_error.find("ttyNOPE"), std::string::npos);
+}
+
+TEST(LinkConfigCheck, NamesTheBadField) {
+  LinkConfig lc;
+  try {
+    Link l(lc);
+    FAIL() << "no opener accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("LinkConfig.open"), std::string::npos);
+  }
+  lc.open = [] { return std::unique_ptr<BytePort>(); };
+  lc.stall_timeout_ms = 0;
+  EXPECT_THROW(Link l(lc), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cathlab::rig
