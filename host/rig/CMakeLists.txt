@@ -18,7 +18,8 @@ add_library(cathlab_rig STATIC
   src/sim_device.cpp
   src/sim_rig.cpp
   src/motion.cpp
-  src/recording.cpp)
+  src/recording.cpp
+  src/soak.cpp)
 target_include_directories(cathlab_rig PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_rig PUBLIC cathlab_shared Threads::Threads
                       PRIVATE PkgConfig::LIBSERIALPORT nlohmann_json::nlohmann_json)

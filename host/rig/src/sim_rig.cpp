@@ -139,10 +139,19 @@ void SimRig::emit(const wire::DeviceMessage& m, TimeUs now_us) {
   } else {
     if (faults_.corrupt_probability > 0.0 && u(rng_) < faults_.corrupt_probability) {
       fate = FrameFate::kCorrupted;
+      // 1..3 distinct bits (the same bit twice would be no corruption)
       const int flips = 1 + static_cast<int>(rng_() % 3);
+      std::size_t done[3] = {};
       for (int k = 0; k < flips; ++k) {
-        const std::size_t at = rng_() % n;
-        buf[at] ^= static_cast<std::uint8_t>(1u << (rng_() % 8));
+        std::size_t bit = rng_() % (n * 8);
+        for (int g = 0; g < k; ++g) {
+          if (done[g] == bit) {
+            bit = rng_() % (n * 8);
+            g = -1;
+          }
+        }
+        done[k] = bit;
+        buf[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
       }
     }
     queue_bytes(buf, n);
