@@ -82,6 +82,9 @@ TEST_F(LinkTest, HandshakeReadsDeviceInfoAndSetsTheRate) {
   // the rate request took effect: later frames report a 2 ms period
   EXPECT_EQ(received_.back().sample_period_us, 2000u);
   EXPECT_EQ(wrong_, 0);
+  // pings are answered: a round-trip estimate appears
+  ASSERT_TRUE(drain_until([&] { return link_->stats().rtt_us > 0.0; }, 3000));
+  EXPECT_GT(link_->stats().consumer_latency_us, 0.0);
 }
 
 TEST_F(LinkTest, StreamsMotionInPhysicalUnits) {

@@ -4,10 +4,12 @@
 namespace cathlab::app {
 
 int demo_main(int argc, char** argv);
+int rig_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
       {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
+      {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
       {nullptr, nullptr, nullptr},
   };
   return table;

@@ -1,0 +1,601 @@
+// cathlab rig — tools for the people who build, wire and calibrate the box:
+//   list       serial ports, with the rig's USB bridges marked
+//   simulate   a simulated rig on a pty (keyboard / script / recording, fault injection)
+//   monitor    live counts, mm, rad, rate and errors of a rig
+//   calibrate  guided encoder calibration → calibration file
+//   record     rig samples with host timestamps → recording file
+//   replay     a recording → trajectory (deterministic, bit for bit)
+//   soak       the fault-injection soak with a chosen size
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <numbers>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cathlab/rig/calibration.hpp"
+#include "cathlab/rig/calibration_io.hpp"
+#include "cathlab/rig/link.hpp"
+#include "cathlab/rig/motion.hpp"
+#include "cathlab/rig/port.hpp"
+#include "cathlab/rig/recording.hpp"
+#include "cathlab/rig/rig_state.hpp"
+#include "cathlab/rig/sim_rig.hpp"
+#include "cathlab/rig/soak.hpp"
+#include "cathlab/wire/protocol_version.hpp"
+#include "command.hpp"
+
+namespace cathlab::app {
+namespace {
+
+using namespace cathlab::rig;
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop.store(true); }
+
+void install_signals() {
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+}
+
+// tiny option reader: --name value / --flag; unknown options are an error
+class Args {
+ public:
+  Args(int argc, char** argv) : v_(argv, argv + argc) {}
+  bool flag(const char* name) {
+    for (std::size_t i = 0; i < v_.size(); ++i) {
+      if (v_[i] == name) {
+        v_.erase(v_.begin() + static_cast<std::ptrdiff_t>(i));
+        return true;
+      }
+    }
+    return false;
+  }
+  std::string str(const char* name, const std::string& dflt = "") {
+    for (std::size_t i = 0; i + 1 < v_.size(); ++i) {
+      if (v_[i] == name) {
+        std::string s = v_[i + 1];
+        v_.erase(v_.begin() + static_cast<std::ptrdiff_t>(i), v_.begin() + static_cast<std::ptrdiff_t>(i) + 2);
+        return s;
+      }
+    }
+    return dflt;
+  }
+  double num(const char* name, double dflt) {
+    const std::string s = str(name);
+    if (s.empty()) return dflt;
+    char* end = nullptr;
+    const double d = std::strtod(s.c_str(), &end);
+    if (end == s.c_str() || *end != '\0') throw std::invalid_argument(std::string(name) + ": not a number: '" + s + "'");
+    return d;
+  }
+  // positional arguments left (call after all options were taken)
+  std::vector<std::string> rest() {
+    for (const auto& a : v_) {
+      if (a.rfind("--", 0) == 0) throw std::invalid_argument("unknown option " + a);
+    }
+    return v_;
+  }
+
+ private:
+  std::vector<std::string> v_;
+};
+
+PortSpec port_spec(Args& a) {
+  PortSpec s;
+  s.path = a.str("--port");
+  s.baud = static_cast<int>(a.num("--baud", kDefaultBaud));
+  if (a.flag("--posix")) s.kind = PortKind::kPosix;
+  if (a.flag("--serial")) s.kind = PortKind::kSerial;
+  return s;
+}
+
+Calibration calibration_arg(Args& a) {
+  const std::string path = a.str("--calibration");
+  if (path.empty()) return nominal_calibration(4096, 4096);
+  return load_calibration(path);
+}
+
+// raw, non-blocking-ish terminal for single key presses; restored on destruction
+class RawTerminal {
+ public:
+  RawTerminal() {
+    if (!::isatty(STDIN_FILENO) || ::tcgetattr(STDIN_FILENO, &old_) != 0) return;
+    termios t = old_;
+    t.c_lflag &= ~static_cast<tcflag_t>(ICANON | ECHO);
+    t.c_cc[VMIN] = 0;
+    t.c_cc[VTIME] = 0;
+    active_ = ::tcsetattr(STDIN_FILENO, TCSANOW, &t) == 0;
+  }
+  ~RawTerminal() {
+    if (active_) ::tcsetattr(STDIN_FILENO, TCSANOW, &old_);
+  }
+  bool active() const { return active_; }
+  int key(int timeout_ms) {
+    pollfd p{STDIN_FILENO, POLLIN, 0};
+    if (::poll(&p, 1, timeout_ms) <= 0) return -1;
+    unsigned char c = 0;
+    return ::read(STDIN_FILENO, &c, 1) == 1 ? c : -1;
+  }
+
+ private:
+  termios old_{};
+  bool active_{false};
+};
+
+void print_stats_line(const LinkStats& st, const RigState& rs, bool tty) {
+  std::printf("%s%-11s seq %10u  ins %11lld cnt %9.2f mm  twist %9lld cnt %8.3f rad  in 0x%x st 0x%02x  %6.0f fr/s  "
+              "lost %llu/%llu gaps  err %llu (crc %llu)  rtt %.0f us%s",
+              tty ? "\r" : "", link_state_name(st.state), rs.seq, static_cast<long long>(rs.insertion_counts),
+              rs.insertion.value, static_cast<long long>(rs.twist_counts), rs.twist.value, rs.inputs, rs.status,
+              st.frames_per_s, static_cast<unsigned long long>(st.lost), static_cast<unsigned long long>(st.gaps),
+              static_cast<unsigned long long>(st.errors()), static_cast<unsigned long long>(st.crc_errors), st.rtt_us,
+              tty ? "   " : "\n");
+  std::fflush(stdout);
+}
+
+// ---------------------------------------------------------------- list
+int cmd_list() {
+  const auto ports = list_serial_ports();
+  if (ports.empty()) std::printf("no serial ports (ptys are not listed: pass them with --port)\n");
+  for (const auto& p : ports) {
+    std::printf("%-20s %-36s", p.name.c_str(), p.description.c_str());
+    if (p.usb_vid >= 0) std::printf(" usb %04x:%04x", p.usb_vid, p.usb_pid);
+    if (p.bridge != nullptr) std::printf("  <- rig bridge (%s)", p.bridge);
+    std::printf("\n");
+  }
+  return 0;
+}
+
+// ---------------------------------------------------------------- simulate
+int cmd_simulate(Args& a) {
+  SimRigConfig cfg;
+  cfg.symlink = a.str("--link");
+  cfg.device.rate_hz = static_cast<std::uint32_t>(a.num("--rate", 1000));
+  cfg.device.protocol_version = static_cast<std::uint32_t>(a.num("--protocol", wire::kProtocolVersion));
+  cfg.faults.drop_probability = a.num("--drop", 0.0);
+  cfg.faults.corrupt_probability = a.num("--corrupt", 0.0);
+  cfg.faults.seed = static_cast<std::uint64_t>(a.num("--seed", 1));
+  const std::string script = a.str("--script");
+  const std::string rec = a.str("--replay");
+  const bool still = a.flag("--still");
+  const bool loop = a.flag("--loop");
+  const double duration = a.num("--duration", 0.0);
+  const double wheel_mm = a.num("--wheel-mm", 20.0);
+  a.rest();
+
+  SimRig sim(cfg);
+  const Calibration nominal =
+      nominal_calibration(cfg.device.insertion_counts_per_rev, cfg.device.twist_counts_per_rev, wheel_mm);
+  if (!script.empty()) {
+    sim.set_motion(std::make_shared<ScriptMotion>(load_motion_script(script), nominal.insertion.scale,
+                                                  nominal.twist.scale, loop));
+  } else if (!rec.empty()) {
+    sim.set_motion(std::make_shared<RecordedMotion>(read_recording(rec), loop));
+  } else if (!still) {
+    sim.set_motion(std::make_shared<DemoMotion>());
+  }
+  install_signals();
+  sim.start();
+  std::printf("simulated rig on %s  (rate %u Hz, protocol %u)\n", sim.port_path().c_str(), cfg.device.rate_hz,
+              cfg.device.protocol_version);
+  std::printf("connect with: cathlab rig monitor --port %s\n", sim.port_path().c_str());
+  RawTerminal term;
+  if (term.active()) {
+    std::printf("keys: w/s push/pull 1 mm (W/S 10 mm), a/d twist -/+ 10 deg, 1/2 pedals, "
+                "x stall 0.5 s, u unplug 1 s, c toggle 5%% corruption, k toggle 1%% drops, g garbage, r reset, q quit\n");
+  }
+  std::fflush(stdout);
+  const auto mm = [&](double v) { return static_cast<std::int64_t>(std::llround(v / nominal.insertion.scale)); };
+  const auto deg = [&](double v) {
+    return static_cast<std::int64_t>(std::llround(v * std::numbers::pi / 180.0 / nominal.twist.scale));
+  };
+  std::uint32_t pedals = 0;
+  FaultConfig faults = cfg.faults;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_print = t0;
+  while (!g_stop.load()) {
+    const int k = term.active() ? term.key(50) : -1;
+    if (!term.active()) std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    switch (k) {
+      case 'w': sim.step(mm(1), 0, 20); break;
+      case 's': sim.step(-mm(1), 0, 20); break;
+      case 'W': sim.step(mm(10), 0, 100); break;
+      case 'S': sim.step(-mm(10), 0, 100); break;
+      case 'a': sim.step(0, -deg(10), 20); break;
+      case 'd': sim.step(0, deg(10), 20); break;
+      case '1': pedals ^= cathlab_rig_InputBit_INPUT_PEDAL_FLUORO; sim.set_inputs(pedals); break;
+      case '2': pedals ^= cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST; sim.set_inputs(pedals); break;
+      case 'x': sim.stall(500); break;
+      case 'u': sim.unplug(1000, true); break;
+      case 'c': faults.corrupt_probability = faults.corrupt_probability > 0 ? 0.0 : 0.05; sim.set_faults(faults); break;
+      case 'k': faults.drop_probability = faults.drop_probability > 0 ? 0.0 : 0.01; sim.set_faults(faults); break;
+      case 'g': sim.garbage(200); break;
+      case 'r': sim.reset_device(); break;
+      case 'q': g_stop.store(true); break;
+      default: break;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    if (duration > 0 && now - t0 > std::chrono::duration<double>(duration)) break;
+    if (now - last_print > std::chrono::seconds(1)) {
+      last_print = now;
+      const SimRigStats s = sim.stats();
+      std::printf("%sframes %llu sent %llu dropped %llu corrupted %llu stalled %llu unplugged %llu overflow %llu "
+                  "commands %llu%s",
+                  term.active() ? "\r" : "", static_cast<unsigned long long>(s.frames),
+                  static_cast<unsigned long long>(s.sent), static_cast<unsigned long long>(s.dropped),
+                  static_cast<unsigned long long>(s.corrupted), static_cast<unsigned long long>(s.stalled),
+                  static_cast<unsigned long long>(s.unplugged), static_cast<unsigned long long>(s.tx_overflow),
+                  static_cast<unsigned long long>(s.commands), term.active() ? "  " : "\n");
+      std::fflush(stdout);
+    }
+  }
+  sim.stop();
+  std::printf("\n");
+  return 0;
+}
+
+// ---------------------------------------------------------------- monitor
+int cmd_monitor(Args& a) {
+  LinkConfig lc;
+  lc.open = port_opener(port_spec(a));
+  lc.rate_hz = static_cast<std::uint32_t>(a.num("--rate", 1000));
+  RigTracker tracker(calibration_arg(a));
+  const double duration = a.num("--duration", 0.0);
+  a.rest();
+  install_signals();
+  Link link(lc);
+  link.start();
+  const bool tty = ::isatty(STDOUT_FILENO) != 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  auto last_print = t0;
+  bool info_shown = false;
+  std::string last_error;
+  while (!g_stop.load()) {
+    RigSample s;
+    while (link.pop(s)) tracker.apply(s);
+    const auto now = std::chrono::steady_clock::now();
+    if (duration > 0 && now - t0 > std::chrono::duration<double>(duration)) break;
+    if (now - last_print > std::chrono::milliseconds(tty ? 100 : 1000)) {
+      last_print = now;
+      const LinkStats st = link.stats();
+      if (st.have_info && !info_shown) {
+        info_shown = true;
+        std::printf("%s%s: %s firmware %s protocol %u, uid %08x, %u/%u counts per rev, rate %u Hz (%u..%u)\n",
+                    tty ? "\r" : "", st.port_name.c_str(), st.info.board_id, st.info.firmware_version,
+                    st.info.protocol_version, st.info.device_uid, st.info.insertion_counts_per_rev,
+                    st.info.twist_counts_per_rev, st.info.sample_rate_hz, st.info.min_rate_hz, st.info.max_rate_hz);
+      }
+      if (st.last_error != last_error) {
+        last_error = st.last_error;
+        if (!last_error.empty()) std::printf("%s%s\n", tty ? "\r" : "", last_error.c_str());
+      }
+      print_stats_line(st, tracker.state(), tty);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  link.stop();
+  const LinkStats st = link.stats();
+  std::printf("\n%llu frames, %llu lost in %llu gaps, %llu crc, %llu cobs, %llu framing, %llu decode errors, "
+              "%llu stalls, %llu connects, %llu disconnects; consumer latency %.1f us\n",
+              static_cast<unsigned long long>(st.frames), static_cast<unsigned long long>(st.lost),
+              static_cast<unsigned long long>(st.gaps), static_cast<unsigned long long>(st.crc_errors),
+              static_cast<unsigned long long>(st.cobs_errors), static_cast<unsigned long long>(st.framing_errors),
+              static_cast<unsigned long long>(st.decode_errors), static_cast<unsigned long long>(st.stalls),
+              static_cast<unsigned long long>(st.connects), static_cast<unsigned long long>(st.disconnects),
+              st.consumer_latency_us);
+  return st.frames > 0 ? 0 : 1;
+}
+
+// ---------------------------------------------------------------- record
+int cmd_record(Args& a) {
+  LinkConfig lc;
+  lc.open = port_opener(port_spec(a));
+  lc.rate_hz = static_cast<std::uint32_t>(a.num("--rate", 1000));
+  const std::string out = a.str("--out");
+  const double duration = a.num("--duration", 0.0);
+  const double frames = a.num("--frames", 0.0);
+  a.rest();
+  if (out.empty()) throw std::invalid_argument("--out FILE is required");
+  RecordingWriter w(out);
+  install_signals();
+  Link link(lc);
+  link.start();
+  std::printf("recording to %s (Ctrl-C to stop)\n", out.c_str());
+  const auto t0 = std::chrono::steady_clock::now();
+  while (!g_stop.load()) {
+    RigSample s;
+    while (link.pop(s)) w.write(s);
+    if (frames > 0 && static_cast<double>(w.count()) >= frames) break;
+    if (duration > 0 && std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(duration)) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  link.stop();
+  w.flush();
+  const LinkStats st = link.stats();
+  std::printf("%llu samples written; link: %llu lost in %llu gaps, %llu errors\n",
+              static_cast<unsigned long long>(w.count()), static_cast<unsigned long long>(st.lost),
+              static_cast<unsigned long long>(st.gaps), static_cast<unsigned long long>(st.errors()));
+  return w.count() > 0 ? 0 : 1;
+}
+
+// ---------------------------------------------------------------- replay
+int cmd_replay(Args& a) {
+  const Calibration cal = calibration_arg(a);
+  const std::string out = a.str("--out");
+  const auto pos = a.rest();
+  if (pos.size() != 1) throw std::invalid_argument("usage: cathlab rig replay FILE [--calibration F] [--out TRAJ]");
+  const auto samples = read_recording(pos[0]);
+  const auto traj = replay(samples, cal);
+  if (!out.empty()) {
+    FILE* f = std::fopen(out.c_str(), "w");
+    if (f == nullptr) throw std::runtime_error(out + ": cannot write");
+    std::fprintf(f, "# seq t_us insertion_mm twist_rad inputs\n");
+    // %a keeps every bit of the doubles: equal files mean an equal trajectory
+    for (const auto& p : traj) {
+      std::fprintf(f, "%u %llu %a %a %u\n", p.seq, static_cast<unsigned long long>(p.t_us), p.insertion_mm,
+                   p.twist_rad, p.inputs);
+    }
+    std::fclose(f);
+  }
+  double lo = 0.0;
+  double hi = 0.0;
+  for (const auto& p : traj) {
+    lo = std::min(lo, p.insertion_mm);
+    hi = std::max(hi, p.insertion_mm);
+  }
+  std::printf("%zu samples; insertion %.3f..%.3f mm; final %.3f mm %.4f rad; trajectory hash %016llx\n", traj.size(),
+              lo, hi, traj.empty() ? 0.0 : traj.back().insertion_mm, traj.empty() ? 0.0 : traj.back().twist_rad,
+              static_cast<unsigned long long>(trajectory_hash(traj)));
+  return 0;
+}
+
+// ---------------------------------------------------------------- calibrate
+// the consumer thread keeps the latest counts while the guide waits for the user
+struct LiveCounts {
+  std::atomic<std::int64_t> insertion{0};
+  std::atomic<std::int64_t> twist{0};
+  std::atomic<std::uint64_t> samples{0};
+};
+
+int cmd_calibrate(Args& a) {
+  const bool simulated = a.flag("--simulate");
+  PortSpec spec = port_spec(a);
+  const double length_mm = a.num("--length-mm", 100.0);
+  const int passes = static_cast<int>(a.num("--passes", 5));
+  const double turns = a.num("--turns", 5.0);
+  const int twist_passes = static_cast<int>(a.num("--twist-passes", 3));
+  const double wheel_mm = a.num("--wheel-mm", 20.0);
+  const double sim_slip = a.num("--sim-slip", 0.005);
+  const std::string out = a.str("--out", "rig-calibration.json");
+  a.rest();
+  if (length_mm <= 0 || passes < 1 || turns <= 0 || twist_passes < 1 || wheel_mm <= 0) {
+    throw std::invalid_argument("--length-mm, --passes, --turns, --twist-passes and --wheel-mm must be positive");
+  }
+
+  // --simulate: an in-process simulated rig whose wheel "slips" by up to --sim-slip per pass
+  std::unique_ptr<SimRig> sim;
+  if (simulated) {
+    sim = std::make_unique<SimRig>();
+    sim->set_motion(nullptr);
+    sim->start();
+    spec.path = sim->port_path();
+    spec.kind = PortKind::kPosix;
+  }
+  LinkConfig lc;
+  lc.open = port_opener(spec);
+  Link link(lc);
+  link.start();
+  LiveCounts live;
+  std::atomic<bool> run{true};
+  std::thread consumer([&] {
+    RigTracker t;
+    while (run.load()) {
+      RigSample s;
+      while (link.pop(s)) {
+        t.apply(s);
+        live.insertion.store(t.state().insertion_counts);
+        live.twist.store(t.state().twist_counts);
+        live.samples.fetch_add(1);
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  });
+  auto stop_all = [&] {
+    run.store(false);
+    consumer.join();
+    link.stop();
+    if (sim) sim->stop();
+  };
+  // wait for the rig
+  for (int i = 0; i < 500 && live.samples.load() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (live.samples.load() == 0) {
+    const std::string e = link.stats().last_error;
+    stop_all();
+    std::fprintf(stderr, "calibrate: no frames from the rig: %s\n", e.c_str());
+    return 1;
+  }
+  const LinkStats st0 = link.stats();
+  const Calibration nominal =
+      nominal_calibration(st0.info.insertion_counts_per_rev, st0.info.twist_counts_per_rev, wheel_mm);
+  std::printf("rig: %s firmware %s, %u / %u counts per rev; nominal %.6f mm/count (wheel %.1f mm), %.6f rad/count\n",
+              st0.info.board_id, st0.info.firmware_version, st0.info.insertion_counts_per_rev,
+              st0.info.twist_counts_per_rev, nominal.insertion.scale, wheel_mm, nominal.twist.scale);
+
+  std::mt19937_64 rng(42);
+  std::uniform_real_distribution<double> slip(0.0, sim_slip);
+  auto wait_enter = [&](const std::string& prompt) {
+    std::printf("%s", prompt.c_str());
+    std::fflush(stdout);
+    if (sim) {
+      std::printf(" [simulated]\n");
+      return true;
+    }
+    std::string line;
+    return static_cast<bool>(std::getline(std::cin, line));
+  };
+  // waits until the rig has been still for 100 ms, so a pass is read after the motion ended
+  auto settled = [&](const std::atomic<std::int64_t>& v) {
+    std::int64_t last = v.load();
+    for (int still = 0; still < 20;) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      const std::int64_t now = v.load();
+      still = now == last ? still + 1 : 0;
+      last = now;
+    }
+    return last;
+  };
+
+  std::vector<CalibrationPass> ins_passes;
+  std::printf("\ninsertion: mark %.0f mm on the catheter. For each pass: line the first mark up with the wheel, "
+              "press Enter, push the catheter in until the second mark, press Enter.\n", length_mm);
+  for (int i = 0; i < passes; ++i) {
+    if (!wait_enter("  pass " + std::to_string(i + 1) + "/" + std::to_string(passes) + ": at the first mark, Enter ")) break;
+    const std::int64_t c0 = settled(live.insertion);
+    if (sim) {
+      sim->step(std::llround(length_mm / nominal.insertion.scale * (1.0 - slip(rng))), 0, 200);
+    }
+    if (!wait_enter("  pushed to the second mark, Enter ")) break;
+    const std::int64_t c1 = settled(live.insertion);
+    ins_passes.push_back({c1 - c0, length_mm});
+    std::printf("    %lld counts (%.4f mm/count)\n", static_cast<long long>(c1 - c0),
+                length_mm / std::fabs(static_cast<double>(c1 - c0 == 0 ? 1 : c1 - c0)));
+    if (sim) sim->step(-(c1 - c0), 0, 50);  // pull back for the next pass
+  }
+  std::vector<CalibrationPass> tw_passes;
+  std::printf("\ntwist: mark the hub. For each pass: press Enter, turn the hub %.0f full turns clockwise (seen from "
+              "the user), press Enter.\n", turns);
+  for (int i = 0; i < twist_passes; ++i) {
+    if (!wait_enter("  pass " + std::to_string(i + 1) + "/" + std::to_string(twist_passes) + ": Enter ")) break;
+    const std::int64_t c0 = settled(live.twist);
+    if (sim) sim->step(0, std::llround(2.0 * std::numbers::pi * turns / nominal.twist.scale), 200);
+    if (!wait_enter("  turned, Enter ")) break;
+    const std::int64_t c1 = settled(live.twist);
+    tw_passes.push_back({c1 - c0, 2.0 * std::numbers::pi * turns});
+    std::printf("    %lld counts\n", static_cast<long long>(c1 - c0));
+  }
+  const LinkStats st = link.stats();
+  stop_all();
+
+  const AxisFit fi = fit_axis(ins_passes, {}, nominal.insertion.scale, "mm");
+  const AxisFit ft = fit_axis(tw_passes, {}, nominal.twist.scale, "rad");
+  auto report = [](const char* name, const AxisFit& f, const char* unit) {
+    if (!f.ok) {
+      std::printf("%s: not fitted: %s\n", name, f.reasons.empty() ? "?" : f.reasons[0].c_str());
+      return;
+    }
+    std::printf("%s: %.7f %s/count, direction %+d, repeatability %.3f %%, slip %.3f %%, residual rms %.4f %s over %d "
+                "passes%s\n",
+                name, f.cal.scale, unit, f.cal.direction, 100.0 * f.cal.repeatability, 100.0 * f.cal.slip,
+                f.residual_rms, unit, f.cal.passes, f.bad ? "  -> BAD" : "");
+    for (const auto& r : f.reasons) std::printf("  ! %s\n", r.c_str());
+  };
+  std::printf("\n");
+  report("insertion", fi, "mm");
+  report("twist", ft, "rad");
+  if (st.lost + st.errors() > 0) {
+    std::printf("link during calibration: %llu frames lost, %llu errors (counts are absolute: no effect on the fit)\n",
+                static_cast<unsigned long long>(st.lost), static_cast<unsigned long long>(st.errors()));
+  }
+  if (!fi.ok || !ft.ok) {
+    std::fprintf(stderr, "calibrate: nothing written\n");
+    return 1;
+  }
+  Calibration cal;
+  cal.insertion = fi.cal;
+  cal.twist = ft.cal;
+  cal.device_uid = st.info.device_uid;
+  cal.note = std::string(st.info.board_id) + (fi.bad || ft.bad ? " (flagged: check the wheel)" : "");
+  save_calibration(out, cal);
+  std::printf("wrote %s\n", out.c_str());
+  return fi.bad || ft.bad ? 3 : 0;
+}
+
+// ---------------------------------------------------------------- soak
+int cmd_soak(Args& a) {
+  SoakConfig c;
+  c.frames = static_cast<std::uint64_t>(a.num("--frames", 1e6));
+  c.drop_probability = a.num("--drop", 0.001);
+  c.corrupt_probability = a.num("--corrupt", 0.01);
+  c.seed = static_cast<std::uint64_t>(a.num("--seed", static_cast<double>(c.seed)));
+  c.timeout_s = static_cast<int>(a.num("--timeout", 3600));
+  a.rest();
+  const SoakResult r = run_soak(c);
+  if (!r.completed) {
+    std::fprintf(stderr, "soak: %s\n", r.error.c_str());
+    return 1;
+  }
+  std::printf("soak: %llu frames in %.2f s (%.0f frames/s, %.1f MB)\n", static_cast<unsigned long long>(c.frames),
+              r.seconds, static_cast<double>(c.frames) / r.seconds, static_cast<double>(r.bytes) * 1e-6);
+  std::printf("  injected   %llu dropped, %llu corrupted\n", static_cast<unsigned long long>(r.dropped),
+              static_cast<unsigned long long>(r.corrupted));
+  std::printf("  accepted   %llu, wrong %llu, corrupted-but-accepted %llu\n", static_cast<unsigned long long>(r.accepted),
+              static_cast<unsigned long long>(r.wrong), static_cast<unsigned long long>(r.corrupted_accepted));
+  std::printf("  missing    %llu in %llu runs (%llu intact frames taken by a neighbour's corruption)\n",
+              static_cast<unsigned long long>(r.missing), static_cast<unsigned long long>(r.missing_runs),
+              static_cast<unsigned long long>(r.collateral));
+  std::printf("  link       lost %llu in %llu gaps, %llu errors (%llu crc), %llu queue overflows -> gaps %s\n",
+              static_cast<unsigned long long>(r.link_lost), static_cast<unsigned long long>(r.link_gaps),
+              static_cast<unsigned long long>(r.link_errors), static_cast<unsigned long long>(r.link_crc),
+              static_cast<unsigned long long>(r.queue_overflows), r.gaps_exact() ? "exact" : "MISMATCH");
+  return r.wrong == 0 && r.gaps_exact() ? 0 : 1;
+}
+
+void usage() {
+  std::printf(
+      "usage: cathlab rig <tool> [options]\n\n"
+      "  list\n"
+      "  simulate  [--link PATH] [--rate HZ] [--script FILE | --replay REC | --still] [--loop]\n"
+      "            [--drop P] [--corrupt P] [--seed N] [--protocol V] [--duration S] [--wheel-mm D]\n"
+      "  monitor   [--port P] [--calibration F] [--rate HZ] [--duration S]\n"
+      "  calibrate [--port P] [--length-mm 100] [--passes 5] [--turns 5] [--twist-passes 3]\n"
+      "            [--wheel-mm 20] [--out rig-calibration.json] [--simulate [--sim-slip 0.005]]\n"
+      "  record    --out FILE [--port P] [--rate HZ] [--duration S] [--frames N]\n"
+      "  replay    FILE [--calibration F] [--out TRAJ]\n"
+      "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]\n\n"
+      "port options: --port PATH (default: the rig's USB bridge by VID/PID), --baud B, --posix | --serial\n");
+}
+
+}  // namespace
+
+int rig_main(int argc, char** argv) {
+  if (argc < 1 || std::strcmp(argv[0], "--help") == 0 || std::strcmp(argv[0], "-h") == 0) {
+    usage();
+    return argc < 1 ? 2 : 0;
+  }
+  const std::string tool = argv[0];
+  Args a(argc - 1, argv + 1);
+  if (a.flag("--help")) {
+    usage();
+    return 0;
+  }
+  try {
+    if (tool == "list") return a.rest(), cmd_list();
+    if (tool == "simulate") return cmd_simulate(a);
+    if (tool == "monitor") return cmd_monitor(a);
+    if (tool == "calibrate") return cmd_calibrate(a);
+    if (tool == "record") return cmd_record(a);
+    if (tool == "replay") return cmd_replay(a);
+    if (tool == "soak") return cmd_soak(a);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "cathlab rig %s: %s\n", tool.c_str(), e.what());
+    return 2;
+  }
+  std::fprintf(stderr, "cathlab rig: unknown tool '%s'\n\n", tool.c_str());
+  usage();
+  return 2;
+}
+
+}  // namespace cathlab::app
