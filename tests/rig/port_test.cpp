@@ -56,6 +56,19 @@ TEST(PosixPort, ReportsClosedWhenThePeerGoesAway) {
   EXPECT_EQ(r.status, IoStatus::kClosed) << port.last_error();
 }
 
+TEST(PosixPort, AHungUpPtyReadsClosedAndCannotBeReopened) {
+  Pty pty;
+  const std::string path = pty.slave_path();
+  PosixPort port(path);
+  pty.hangup();
+  std::uint8_t b[4];
+  IoResult r{};
+  for (int i = 0; i < 10 && r.status != IoStatus::kClosed; ++i) r = port.read(b, sizeof b, 20);
+  EXPECT_EQ(r.status, IoStatus::kClosed);
+  // the number is still ours: opening the old path fails instead of reaching another pty
+  EXPECT_THROW(PosixPort again(path), PortError);
+}
+
 TEST(PosixPort, OpenErrorsSayWhy) {
   try {
     PosixPort p("/dev/nonexistent-cathlab-rig");

@@ -14,6 +14,7 @@ namespace {
 
 TEST(Soak, MillionFramesOnePercentCorruptNoWrongFrameEveryGapCounted) {
   SoakConfig cfg;
+  cfg.timeout_s = 60;
   if (const char* n = std::getenv("CATHLAB_RIG_SOAK_FRAMES")) cfg.frames = std::strtoull(n, nullptr, 10);
   const SoakResult r = run_soak(cfg);
   ASSERT_TRUE(r.completed) << r.error;

@@ -47,6 +47,11 @@ void Pty::close() {
   master_ = -1;
 }
 
+void Pty::hangup() {
+  if (master_ >= 0) ::close(master_);
+  master_ = -1;
+}
+
 void update_symlink(const std::string& link, const std::string& target) {
   const std::string tmp = link + ".tmp";
   ::unlink(tmp.c_str());

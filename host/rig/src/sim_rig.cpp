@@ -184,7 +184,8 @@ void SimRig::run() {
         stall_request_ms_ = 0;
       }
       if (unplug_request_ms_ >= 0 && pty_) {
-        pty_.reset();
+        pty_->hangup();
+        unplugged_pty_ = std::move(pty_);
         tx_.clear();
         if (!cfg_.symlink.empty()) ::unlink(cfg_.symlink.c_str());
         current_path_.clear();
@@ -195,6 +196,7 @@ void SimRig::run() {
       }
       if (!pty_ && now >= replug_at_us_) {
         pty_ = std::make_unique<Pty>();
+        unplugged_pty_.reset();
         if (!cfg_.symlink.empty()) update_symlink(cfg_.symlink, pty_->slave_path());
         current_path_ = pty_->slave_path();
         queue_bytes(&first_delim, 1);

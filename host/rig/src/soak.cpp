@@ -81,6 +81,8 @@ SoakResult run_soak(const SoakConfig& cfg) {
   std::vector<std::uint8_t> fate(cfg.frames, kSent);
   std::atomic<bool> run{true};
   std::atomic<bool> sender_done{false};
+  std::atomic<bool> sender_streaming{false};
+  std::atomic<std::uint64_t> sender_commands{0};
   std::string sender_error;
 
   // the sender: handshake through the device core, then the flood
@@ -97,12 +99,14 @@ SoakResult run_soak(const SoakConfig& cfg) {
     while (run.load() && !dev.streaming()) {
       const ssize_t r = ::read(pty.master_fd(), rx, sizeof rx);
       if (r > 0) dev.feed(rx, static_cast<std::size_t>(r), 0, emit);
+      sender_commands.store(dev.commands());
       if (!out.empty()) {
         write_all(pty.master_fd(), out.data(), out.size(), run);
         out.clear();
       }
       if (r <= 0) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     }
+    sender_streaming.store(true);
     std::mt19937_64 rng(cfg.seed);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const std::uint64_t faulty_until = cfg.frames > cfg.clean_tail ? cfg.frames - cfg.clean_tail : 0;
@@ -134,8 +138,12 @@ SoakResult run_soak(const SoakConfig& cfg) {
       if (batch.size() > 60 * 1024) {
         if (!write_all(pty.master_fd(), batch.data(), batch.size(), run)) break;
         batch.clear();
-        while (::read(pty.master_fd(), rx, sizeof rx) > 0) {
-        }  // the host's few commands are not needed any more
+        // keep answering the host (a re-handshake after a stall must still find a device)
+        for (ssize_t r = 0; (r = ::read(pty.master_fd(), rx, sizeof rx)) > 0;) {
+          dev.feed(rx, static_cast<std::size_t>(r), 0, emit);
+        }
+        batch.insert(batch.end(), out.begin(), out.end());
+        out.clear();
       }
     }
     write_all(pty.master_fd(), batch.data(), batch.size(), run);
@@ -162,7 +170,12 @@ SoakResult run_soak(const SoakConfig& cfg) {
   RigSample s;
   while (!got_last) {
     if (std::chrono::steady_clock::now() - t0 > std::chrono::seconds(cfg.timeout_s)) {
-      res.error = "timed out after " + std::to_string(cfg.timeout_s) + " s (link: " + link.stats().last_error + ")";
+      const LinkStats ls = link.stats();
+      res.error = "timed out after " + std::to_string(cfg.timeout_s) + " s (link " + link_state_name(ls.state) +
+                  ", connects " + std::to_string(ls.connects) + ", handshake failures " +
+                  std::to_string(ls.handshake_failures) + ", bytes " + std::to_string(ls.bytes) +
+                  ", last error: " + ls.last_error + "; sender got " + std::to_string(sender_commands.load()) +
+                  " commands, streaming " + (sender_streaming.load() ? "yes" : "no") + ")";
       break;
     }
     if (!link.pop(s)) {

@@ -22,6 +22,10 @@ class Pty {
   int master_fd() const { return master_; }  // non-blocking
   const std::string& slave_path() const { return slave_path_; }
   void close();
+  // closes the master only: the host's reads hang up as with close(), but the slave number
+  // stays reserved until this object goes, so a host holding the old path cannot open a
+  // stranger's pty that reused the number
+  void hangup();
   bool is_open() const { return master_ >= 0; }
 
  private:

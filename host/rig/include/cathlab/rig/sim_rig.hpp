@@ -95,6 +95,7 @@ class SimRig {
   SimRigConfig cfg_;
   SimDevice device_;
   std::unique_ptr<Pty> pty_;
+  std::unique_ptr<Pty> unplugged_pty_;  // hung up, kept until the replug so its number is not reused
   std::thread thread_;
   std::atomic<bool> running_{false};
   std::atomic<bool> unplugged_{false};
