@@ -124,7 +124,7 @@ void Link::set_state(LinkState s) { state_.store(s, std::memory_order_release); 
 void Link::set_error(std::string e) { acc_.last_error = std::move(e); }
 
 // folds the connection's decoder counters into the totals and makes them visible
-void Link::publish(const Connection* c) {
+void Link::publish(Connection* c) {
   if (c != nullptr) {
     const wire::DecoderStats now = c->decoder.stats();
     const wire::DecoderStats& was = c->counted;
@@ -134,7 +134,7 @@ void Link::publish(const Connection* c) {
     acc_.framing_errors += (now.frames.oversize - was.frames.oversize) + (now.frames.too_short - was.frames.too_short);
     acc_.mid_frame_starts += now.frames.mid_frame_start - was.frames.mid_frame_start;
     acc_.decode_errors += (now.protobuf - was.protobuf) + (now.no_body - was.no_body);
-    const_cast<Connection*>(c)->counted = now;
+    c->counted = now;
   }
   std::lock_guard<std::mutex> lock(mutex_);
   shared_ = acc_;

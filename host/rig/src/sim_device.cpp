@@ -100,7 +100,7 @@ void SimDevice::on_command(const wire::HostCommand& cmd, TimeUs now_us, const Em
         return;
       }
       const auto& b = cmd.body.bench_motion;
-      input_levels_ = b.inputs;
+      bench_inputs_ = b.inputs;
       if (b.samples == 0) {
         move(b.insertion_delta_counts, b.twist_delta_counts);
       } else {
@@ -149,7 +149,7 @@ void SimDevice::sample(TimeUs now_us, const EmitFn& emit) {
   f.t_us = now_us;
   f.insertion_counts = wrap32(ins_);
   f.twist_counts = wrap32(tw_);
-  f.inputs = input_levels_ | index_events_;
+  f.inputs = input_levels_ | bench_inputs_ | index_events_;
   f.status = status_;
   f.sample_period_us = period_us();
   f.insertion_index_counts = wrap32(ins_index_);
@@ -167,6 +167,7 @@ void SimDevice::reset(TimeUs now_us, const EmitFn& emit) {
   ins_index_ = tw_index_ = 0;
   index_events_ = 0;
   input_levels_ = 0;
+  bench_inputs_ = 0;
   status_ = 0;
   bench_ins_left_ = bench_tw_left_ = 0;
   bench_samples_left_ = 0;

@@ -130,7 +130,7 @@ class Link {
   void on_message(BytePort& port, Connection& c, const wire::DeviceMessage& m, std::int64_t arrival_ns);
   void set_state(LinkState s);
   void set_error(std::string e);
-  void publish(const Connection* c);
+  void publish(Connection* c);
   bool sleep_while_running(int ms);
 
   LinkConfig cfg_;

@@ -77,6 +77,7 @@ class SimDevice {
   std::int64_t tw_index_{0};
   std::uint32_t index_events_{0};
   std::uint32_t input_levels_{0};
+  std::uint32_t bench_inputs_{0};  // pedal levels presented by bench_motion
   std::uint32_t status_{0};
   std::int64_t bench_ins_left_{0};
   std::int64_t bench_tw_left_{0};
