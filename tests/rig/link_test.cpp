@@ -131,7 +131,9 @@ TEST_F(LinkTest, CountsEverySequenceGap) {
   const auto truth = truth_.snapshot();
   std::uint64_t dropped_in_range = 0;
   for (std::uint32_t q = received_.front().seq; q <= received_.back().seq; ++q) {
-    if (truth.at(q).fate == FrameFate::kDropped) ++dropped_in_range;
+    // (a tx overflow — the host not reading for ~0.5 s on a loaded machine — is a drop too)
+    const FrameFate f = truth.at(q).fate;
+    if (f == FrameFate::kDropped || f == FrameFate::kTxOverflow) ++dropped_in_range;
   }
   EXPECT_EQ(st.lost, dropped_in_range);
   EXPECT_EQ(st.errors(), 0u);
@@ -154,11 +156,13 @@ TEST_F(LinkTest, RejectsCorruptedFramesAndCountsThem) {
   // every corrupted frame is missing, plus at most one neighbour each (a hit delimiter)
   const auto truth = truth_.snapshot();
   std::uint64_t corrupted = 0;
+  std::uint64_t overflow = 0;
   for (std::uint32_t q = received_.front().seq; q <= received_.back().seq; ++q) {
     if (truth.at(q).fate == FrameFate::kCorrupted) ++corrupted;
+    if (truth.at(q).fate == FrameFate::kTxOverflow) ++overflow;
   }
-  EXPECT_GE(st.lost, corrupted);
-  EXPECT_LE(st.lost, 2 * corrupted);
+  EXPECT_GE(st.lost, corrupted + overflow);
+  EXPECT_LE(st.lost, 2 * corrupted + overflow);
   EXPECT_EQ(wrong_, 0);
   EXPECT_EQ(tracker_.state().insertion_counts, -7000);
   EXPECT_EQ(tracker_.state().twist_counts, 2500);
