@@ -13,6 +13,7 @@ add_library(cathlab_rig STATIC
   src/pty.cpp
   src/link.cpp
   src/rig_state.cpp
+  src/rig_input.cpp
   src/calibration.cpp
   src/calibration_io.cpp
   src/sim_device.cpp

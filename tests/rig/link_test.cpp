@@ -351,3 +351,31 @@ TEST_F(LinkTest, ScriptDrivenRigArrivesWhereTheScriptEnds) {
 
 }  // namespace
 }  // namespace cathlab::rig
+
+#include "cathlab/rig/rig_input.hpp"
+
+namespace cathlab::rig {
+namespace {
+
+TEST(RigInput, GivesCalibratedStateAndWarnsAboutAnotherBox) {
+  SimRig sim;
+  sim.start();
+  LinkConfig lc;
+  lc.open = test::sim_opener(sim);
+  Calibration cal = nominal_calibration(4096, 4096);
+  cal.insertion.scale = 0.01;
+  cal.insertion.direction = -1;
+  cal.device_uid = 0x12345678;  // not the simulated box
+  RigInput in(lc, cal);
+  in.start();
+  ASSERT_TRUE(wait_until([&] { return in.update().valid && in.link_up(); }));
+  sim.step(1000, 0, 10);
+  ASSERT_TRUE(wait_until([&] { return in.update().insertion_counts == 1000; }));
+  EXPECT_DOUBLE_EQ(in.state().insertion.value, -10.0);
+  EXPECT_NE(in.calibration_warning().find("12345678"), std::string::npos);
+  in.stop();
+  sim.stop();
+}
+
+}  // namespace
+}  // namespace cathlab::rig
