@@ -278,11 +278,12 @@ int cmd_monitor(Args& a) {
                     st.info.protocol_version, st.info.device_uid, st.info.insertion_counts_per_rev,
                     st.info.twist_counts_per_rev, st.info.sample_rate_hz, st.info.min_rate_hz, st.info.max_rate_hz);
       }
-      if (st.last_error != last_error) {
-        last_error = st.last_error;
-        if (!last_error.empty()) std::printf("%s%s\n", tty ? "\r" : "", last_error.c_str());
-      }
       print_stats_line(st, tracker.state(), tty);
+    }
+    // errors as they happen, not at the display rate
+    if (const LinkStats st = link.stats(); st.last_error != last_error) {
+      last_error = st.last_error;
+      if (!last_error.empty()) std::printf("%s%s\n", tty ? "\r" : "", last_error.c_str());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
