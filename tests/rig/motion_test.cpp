@@ -51,6 +51,13 @@ TEST(ScriptMotion, IntegratesVelocitiesIntoCounts) {
   EXPECT_DOUBLE_EQ(m.duration_s(), 3.0);
 }
 
+TEST(ScriptMotion, LoopsContinueFromTheLapEnd) {
+  ScriptMotion m(parse_motion_script("1 10 0\n"), 0.01, 0.001, /*loop=*/true);
+  MotionSample s;
+  EXPECT_TRUE(m.at(2500000, s));
+  EXPECT_EQ(s.insertion_counts, 2500);  // 2.5 laps of +1000 counts, no jump back
+}
+
 TEST(RecordedMotion, PlaysBackUnwrappedCountsAtRecordedTimes) {
   std::vector<RigSample> rec(3);
   rec[0].t_us = 1000;

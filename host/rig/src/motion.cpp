@@ -85,14 +85,19 @@ ScriptMotion::ScriptMotion(std::vector<ScriptSegment> segments, double mm_per_co
     tw += s.twist_deg_per_s * (std::numbers::pi / 180.0) * s.duration_s / rad_per_count_;
   }
   total_s_ = t;
+  end_ins_ = ins;
+  end_tw_ = tw;
 }
 
 bool ScriptMotion::at(TimeUs t_us, MotionSample& out) {
   double t = static_cast<double>(t_us) * 1e-6;
   bool more = true;
+  double laps = 0.0;
   if (t >= total_s_) {
     if (loop_) {
-      t = std::fmod(t, total_s_);  // a looped script restarts from its start position
+      // a looped script continues from where its last lap ended (no jump back to the start)
+      laps = std::floor(t / total_s_);
+      t -= laps * total_s_;
     } else {
       t = total_s_;
       more = false;
@@ -102,8 +107,9 @@ bool ScriptMotion::at(TimeUs t_us, MotionSample& out) {
   while (k > 0 && start_s_[k] > t) --k;
   const auto& s = seg_[k];
   const double dt = std::min(t - start_s_[k], s.duration_s);
-  out.insertion_counts = std::llround(start_ins_[k] + s.insertion_mm_per_s * dt / mm_per_count_);
-  out.twist_counts = std::llround(start_tw_[k] + s.twist_deg_per_s * (std::numbers::pi / 180.0) * dt / rad_per_count_);
+  out.insertion_counts = std::llround(laps * end_ins_ + start_ins_[k] + s.insertion_mm_per_s * dt / mm_per_count_);
+  out.twist_counts = std::llround(laps * end_tw_ + start_tw_[k] +
+                                  s.twist_deg_per_s * (std::numbers::pi / 180.0) * dt / rad_per_count_);
   out.inputs = s.inputs;
   return more;
 }

@@ -66,6 +66,8 @@ class ScriptMotion final : public MotionSource {
   std::vector<double> start_ins_;  // counts at segment start
   std::vector<double> start_tw_;
   double total_s_{0.0};
+  double end_ins_{0.0};  // counts at the end of one lap
+  double end_tw_{0.0};
   double mm_per_count_;
   double rad_per_count_;
   bool loop_;
