@@ -1,5 +1,6 @@
 // SerialPort: libserialport for the USB-UART bridge of the real box.
 #include <libserialport.h>
+#include <unistd.h>
 
 #include "cathlab/rig/port.hpp"
 
@@ -54,7 +55,14 @@ SerialPort::~SerialPort() {
 IoResult SerialPort::read(std::uint8_t* buf, std::size_t cap, int timeout_ms) {
   const int r = sp_blocking_read_next(as_port(port_), buf, cap, static_cast<unsigned>(timeout_ms));
   if (r > 0) return {IoStatus::kOk, static_cast<std::size_t>(r)};
-  if (r == 0) return {IoStatus::kTimeout, 0};
+  if (r == 0) {
+    // a pulled bridge may just go quiet: its device node disappearing is the tell
+    if (::access(name_.c_str(), F_OK) != 0) {
+      error_ = "device node gone (unplugged)";
+      return {IoStatus::kClosed, 0};
+    }
+    return {IoStatus::kTimeout, 0};
+  }
   // a USB bridge that was pulled shows up as a failing read
   error_ = sp_error_text();
   return {IoStatus::kClosed, 0};
