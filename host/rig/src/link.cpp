@@ -1,6 +1,9 @@
 // the link's reader thread: connect → handshake → stream, and back to connect on any loss.
 #include "cathlab/rig/link.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <algorithm>
 #include <chrono>
 #include <stdexcept>
@@ -52,6 +55,7 @@ void validate(const LinkConfig& c) {
        "must be in (0, stall_timeout_ms]");
   need(c.ping_interval_ms >= 0, "ping_interval_ms", "must be >= 0");
   need(c.queue_capacity >= 2, "queue_capacity", "must be >= 2");
+  need(c.realtime_priority >= 0 && c.realtime_priority <= 99, "realtime_priority", "must be in [0, 99]");
 }
 
 const char* link_state_name(LinkState s) {
@@ -175,6 +179,13 @@ bool Link::flush_outbox(BytePort& port) {
 }
 
 void Link::run() {
+  if (cfg_.realtime_priority > 0) {
+    // wake-up latency under load is the scheduler's; SCHED_FIFO needs rtprio rights (limits.conf)
+    sched_param sp{};
+    sp.sched_priority = cfg_.realtime_priority;
+    acc_.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
+    if (!acc_.realtime) set_error("SCHED_FIFO refused for the reader (no rtprio rights): running at normal priority");
+  }
   while (running_.load()) {
     set_state(LinkState::kConnecting);
     publish(nullptr);

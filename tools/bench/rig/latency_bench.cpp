@@ -1,6 +1,7 @@
 // latency of the rig link: from a frame being put on the port (write() into the pty master
 // called) to the sample being available to the consumer (Link::pop succeeds), and the
-// host-side part of it (the reader's read() returned → pop). Median and p99 as counters.
+// two parts: port → the reader's read() returned (kernel + reader wake-up), and read → pop
+// (decode, queue, and the consumer getting the CPU). Median and p99 as counters.
 // The pty write is inside the first figure (pty_write_median_us shows its cost): on a pty the
 // kernel may deliver to the reader before write() returns, so its return is no start mark.
 //
@@ -62,6 +63,7 @@ void BM_LinkLatency(benchmark::State& state) {
   lc.ping_interval_ms = 0;
   lc.stall_timeout_ms = 1000;
   lc.stall_reconnect_ms = 60000;
+  lc.realtime_priority = 10;  // taken if this user has rtprio rights; the counter says
   Link link(lc);
   std::thread hs([&] { serve_handshake(pty); });
   link.start();
@@ -71,6 +73,7 @@ void BM_LinkLatency(benchmark::State& state) {
   std::vector<double> total_us;
   std::vector<double> host_us;
   std::vector<double> write_us;
+  std::vector<double> read_us;
   std::uint32_t seq = 0;
   std::uint8_t buf[wire::kMaxDeviceFrameBytes];
   auto next = std::chrono::steady_clock::now();
@@ -102,6 +105,7 @@ void BM_LinkLatency(benchmark::State& state) {
     write_us.push_back(static_cast<double>(t_written - t_write) * 1e-3);
     total_us.push_back(static_cast<double>(t_pop - t_write) * 1e-3);
     host_us.push_back(static_cast<double>(t_pop - s.arrival_ns) * 1e-3);
+    read_us.push_back(static_cast<double>(s.arrival_ns - t_write) * 1e-3);
     benchmark::DoNotOptimize(s);
   }
   link.stop();
@@ -111,6 +115,9 @@ void BM_LinkLatency(benchmark::State& state) {
     state.counters["read_to_consumer_median_us"] = percentile(host_us, 0.5);
     state.counters["read_to_consumer_p99_us"] = percentile(host_us, 0.99);
     state.counters["pty_write_median_us"] = percentile(write_us, 0.5);
+    state.counters["port_to_read_median_us"] = percentile(read_us, 0.5);
+    state.counters["port_to_read_p99_us"] = percentile(read_us, 0.99);
+    state.counters["reader_sched_fifo"] = link.stats().realtime ? 1 : 0;
   }
 }
 BENCHMARK(BM_LinkLatency)->ArgName("paced")->Arg(1)->Arg(0)->Iterations(3000)->Unit(benchmark::kMicrosecond);

@@ -62,6 +62,7 @@ struct LinkConfig {
   int read_timeout_ms{5};           // reader wake-up period when idle
   int ping_interval_ms{500};        // round-trip probes for the latency estimate; 0 = off
   std::size_t queue_capacity{8192};
+  int realtime_priority{0};         // >0: ask SCHED_FIFO at this priority for the reader (best effort)
 };
 // throws std::invalid_argument naming the field
 void validate(const LinkConfig& c);
@@ -92,6 +93,7 @@ struct LinkStats {
   double rtt_us{0.0};               // last ping round trip; one-way latency ≈ rtt/2
   double consumer_latency_us{0.0};  // mean arrival → pop over the last pops (EWMA, 1/64)
   bool have_info{false};
+  bool realtime{false};             // the reader got SCHED_FIFO
   wire::DeviceInfo info{};
   std::string port_name;
   std::string last_error;
