@@ -82,6 +82,7 @@ TEST_F(LinkTest, HandshakeReadsDeviceInfoAndSetsTheRate) {
   EXPECT_STREQ(st.info.board_id, "cathlab-sim");
   EXPECT_EQ(st.info.protocol_version, wire::kProtocolVersion);
   EXPECT_EQ(st.connects, 1u);
+  EXPECT_EQ(st.handshake_failures, 0u);  // the first request_info is answered and decoded
   // the rate request took effect: later frames report a 2 ms period
   EXPECT_EQ(received_.back().sample_period_us, 2000u);
   EXPECT_EQ(wrong_, 0);
@@ -283,6 +284,9 @@ TEST_F(LinkTest, HostSideStopAndRestart) {
   link_->start();
   ASSERT_TRUE(streaming_frames(10));
   EXPECT_EQ(link_->stats().connects, 2u);
+  // joining a device that kept streaming cuts a frame: that is not a link error
+  EXPECT_EQ(link_->stats().errors(), 0u);
+  EXPECT_EQ(link_->stats().handshake_failures, 0u);
   EXPECT_EQ(wrong_, 0);
 }
 
@@ -375,6 +379,49 @@ TEST(RigInput, GivesCalibratedStateAndWarnsAboutAnotherBox) {
   EXPECT_NE(in.calibration_warning().find("12345678"), std::string::npos);
   in.stop();
   sim.stop();
+}
+
+}  // namespace
+}  // namespace cathlab::rig
+
+#include <unistd.h>
+
+#include "cathlab/rig/recording.hpp"
+
+namespace cathlab::rig {
+namespace {
+
+TEST_F(LinkTest, RecordingReplaysToTheLiveTrajectoryBitForBit) {
+  SimRigConfig sc;
+  sc.faults = {0.01, 0.01, 5};  // with gaps and CRC errors in the recorded stream
+  start(sc);
+  sim_->set_motion(std::make_shared<DemoMotion>(3000.0, 0.5, 900.0));
+  char dir[] = "/tmp/cathlab-rec-link-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/rec.txt";
+  std::vector<ReplayPoint> live;
+  {
+    RecordingWriter w(path);
+    RigTracker t;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(600)) {
+      RigSample s;
+      while (link_->pop(s)) {
+        w.write(s);
+        t.apply(s);
+        live.push_back({t.state().seq, t.state().t_us, t.state().insertion.value, t.state().twist.value,
+                        t.state().inputs});
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  ASSERT_GT(live.size(), 100u) << link_state_name(link_->state()) << " " << link_->stats().last_error << " frames " << link_->stats().frames << " overflow " << link_->stats().queue_overflows;
+  const auto replayed = replay(read_recording(path), nominal_calibration(4096, 4096));
+  ASSERT_EQ(replayed.size(), live.size());
+  EXPECT_EQ(trajectory_hash(replayed), trajectory_hash(live));
+  EXPECT_GT(link_->stats().lost, 0u);
+  ::unlink(path.c_str());
+  ::rmdir(dir);
 }
 
 }  // namespace

@@ -226,6 +226,18 @@ void Link::run() {
 
 bool Link::handshake(BytePort& port, Connection& c) {
   std::uint8_t buf[512];
+  // after the flush the line is taken to be at a frame boundary, so the first reply (often the
+  // only one: an idle device sends nothing else) is not thrown away as a mid-frame start. If
+  // the device was streaming, the cut frame fails its check; that is joining noise, not an
+  // error, and is counted as such below.
+  c.decoder.push(wire::kDelimiter);
+  // and, as every sender does, one delimiter before our first frame
+  const std::uint8_t delim = wire::kDelimiter;
+  if (port.write(&delim, 1, kWriteTimeoutMs).status == IoStatus::kClosed) {
+    set_error("write to " + port.name() + ": " + port.last_error());
+    ++acc_.disconnects;
+    return false;
+  }
   for (int attempt = 0; attempt < cfg_.handshake_attempts && running_.load(); ++attempt) {
     if (!write_command(port, command_of(cathlab_rig_HostCommand_request_info_tag))) return false;
     const std::int64_t deadline = now_ns() + std::int64_t{cfg_.handshake_timeout_ms} * 1000000;
@@ -268,6 +280,11 @@ bool Link::handshake(BytePort& port, Connection& c) {
         if (!write_command(port, command_of(cathlab_rig_HostCommand_start_stream_tag))) return false;
         ++acc_.connects;
         ++epoch_;
+        // rejects before the device identified itself are the join, not link errors
+        const wire::DecoderStats joined = c.decoder.stats();
+        acc_.mid_frame_starts += joined.errors();
+        c.counted = joined;
+        c.counted.frames.bytes = 0;
         c.pending.assign(buf + i + 1, buf + r.bytes);
         return true;
       }

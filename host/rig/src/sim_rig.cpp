@@ -121,7 +121,13 @@ void SimRig::emit(const wire::DeviceMessage& m, TimeUs now_us) {
   const std::size_t n = wire::encode_device_message(m, buf, sizeof buf);
   if (n == 0) return;
   if (m.which_body != cathlab_rig_DeviceMessage_frame_tag) {
-    if (pty_) queue_bytes(buf, n);
+    // a delimiter first: a host that just connected decodes the reply even if it missed
+    // every byte before (an idle delimiter costs one byte and is no error)
+    if (pty_) {
+      const std::uint8_t d = wire::kDelimiter;
+      queue_bytes(&d, 1);
+      queue_bytes(buf, n);
+    }
     return;
   }
   ++stats_.frames;

@@ -79,7 +79,8 @@ class SimRig {
   void garbage(std::size_t bytes);
   void reset_device();
 
-  // test hook, called on the rig thread for every frame the device produced
+  // test hook, called on the rig thread (with the rig's lock held: do not call back into the
+  // SimRig from it) for every frame the device produced
   void on_frame(std::function<void(const wire::RigFrame&, FrameFate)> f);
 
   SimRigStats stats() const;
