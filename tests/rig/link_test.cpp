@@ -246,6 +246,18 @@ TEST_F(LinkTest, ReopensThePortAfterALongStall) {
   EXPECT_EQ(wrong_, 0);
 }
 
+TEST_F(LinkTest, ASlowRateIsNotAStall) {
+  LinkConfig lc;
+  lc.rate_hz = 10;  // 100 ms between frames, twice the stall timeout
+  lc.stall_timeout_ms = 50;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(8));
+  const LinkStats st = link_->stats();
+  EXPECT_EQ(received_.back().sample_period_us, 100000u);
+  EXPECT_EQ(st.stalls, 0u);
+  EXPECT_EQ(st.lost, 0u);
+}
+
 TEST_F(LinkTest, SurvivesGarbageFromTheRig) {
   start();
   ASSERT_TRUE(streaming_frames(10));

@@ -37,6 +37,7 @@ struct Link::Connection {
   bool ping_outstanding{false};
   std::int64_t window_start_ns{0};
   std::uint64_t window_frames{0};
+  std::int64_t period_ns{0};  // the device's sample period, from its frames
   std::vector<std::uint8_t> pending;  // bytes read after the DeviceInfo in the handshake's last read
 };
 
@@ -266,12 +267,14 @@ bool Link::handshake(BytePort& port, Connection& c) {
           return false;
         }
         c.have_info = true;
+        if (info.sample_rate_hz > 0) c.period_ns = 1000000000 / std::int64_t{info.sample_rate_hz};
         if (cfg_.rate_hz != 0 && cfg_.rate_hz != info.sample_rate_hz) {
           if (cfg_.rate_hz < info.min_rate_hz || cfg_.rate_hz > info.max_rate_hz) {
             set_error("rate " + std::to_string(cfg_.rate_hz) + " Hz outside the device's " +
                       std::to_string(info.min_rate_hz) + ".." + std::to_string(info.max_rate_hz) +
                       " Hz; keeping " + std::to_string(info.sample_rate_hz) + " Hz");
           } else {
+            c.period_ns = std::max(c.period_ns, 1000000000 / std::int64_t{cfg_.rate_hz});
             wire::HostCommand sr = command_of(cathlab_rig_HostCommand_set_rate_tag);
             sr.body.set_rate.rate_hz = cfg_.rate_hz;
             if (!write_command(port, sr)) return false;
@@ -320,6 +323,7 @@ void Link::on_message(BytePort& port, Connection& c, const wire::DeviceMessage& 
       ++acc_.frames;
       ++c.window_frames;
       c.last_frame_ns = arrival_ns;
+      c.period_ns = std::int64_t{f.sample_period_us} * 1000;
       if (c.stalled) {
         c.stalled = false;
         set_state(LinkState::kStreaming);
@@ -365,8 +369,8 @@ void Link::stream(BytePort& port, Connection& c) {
     if (c.decoder.push(b)) on_message(port, c, c.decoder.message(), t0);
   }
   c.pending.clear();
-  const std::int64_t stall_ns = std::int64_t{cfg_.stall_timeout_ms} * 1000000;
-  const std::int64_t stall_reconnect_ns = std::int64_t{cfg_.stall_reconnect_ms} * 1000000;
+  const std::int64_t stall_cfg_ns = std::int64_t{cfg_.stall_timeout_ms} * 1000000;
+  const std::int64_t stall_reconnect_cfg_ns = std::int64_t{cfg_.stall_reconnect_ms} * 1000000;
   while (running_.load()) {
     if (!flush_outbox(port)) {
       ++acc_.disconnects;
@@ -382,18 +386,20 @@ void Link::stream(BytePort& port, Connection& c) {
     for (std::size_t i = 0; i < r.bytes; ++i) {
       if (c.decoder.push(buf[i])) on_message(port, c, c.decoder.message(), now);
     }
-    // stall: the port is open but frames stopped coming
+    // stall: the port is open but frames stopped coming (at a slow rate, 5 periods at least)
     const std::int64_t quiet = now - c.last_frame_ns;
+    const std::int64_t stall_ns = std::max(stall_cfg_ns, 5 * c.period_ns);
+    const std::int64_t stall_reconnect_ns = std::max(stall_reconnect_cfg_ns, 15 * c.period_ns);
     if (quiet > stall_ns) {
       if (!c.stalled) {
         c.stalled = true;
         ++acc_.stalls;
         acc_.frames_per_s = 0.0;
-        set_error("no frame from " + port.name() + " for " + std::to_string(cfg_.stall_timeout_ms) + " ms");
+        set_error("no frame from " + port.name() + " for " + std::to_string(stall_ns / 1000000) + " ms");
         set_state(LinkState::kStalled);
       }
       if (quiet > stall_reconnect_ns) {
-        set_error("stalled for " + std::to_string(cfg_.stall_reconnect_ms) + " ms: reopening " + port.name());
+        set_error("stalled for " + std::to_string(stall_reconnect_ns / 1000000) + " ms: reopening " + port.name());
         ++acc_.disconnects;
         publish(&c);
         return;

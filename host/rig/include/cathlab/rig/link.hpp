@@ -55,8 +55,8 @@ struct LinkConfig {
   std::uint32_t rate_hz{1000};      // rate to ask for; 0 keeps the device's
   int handshake_timeout_ms{300};    // per request_info attempt
   int handshake_attempts{3};
-  int stall_timeout_ms{100};        // no frame this long while streaming = stalled
-  int stall_reconnect_ms{1500};     // stalled this long = drop the port and reopen it
+  int stall_timeout_ms{100};        // no frame this long while streaming = stalled (≥ 5 sample periods)
+  int stall_reconnect_ms{1500};     // stalled this long = drop the port and reopen it (≥ 15 periods)
   int reconnect_interval_ms{100};   // between attempts to open the port
   int incompatible_retry_ms{2000};  // between attempts after a protocol mismatch
   int read_timeout_ms{5};           // reader wake-up period when idle
