@@ -430,6 +430,8 @@ void Link::stream(BytePort& port, Connection& c) {
     }
     publish(&c);
   }
+  // stopped by the host: leave the device quiet (the next connect starts it again)
+  write_command(port, command_of(cathlab_rig_HostCommand_stop_stream_tag));
 }
 
 }  // namespace cathlab::rig
