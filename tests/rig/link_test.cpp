@@ -438,3 +438,44 @@ TEST_F(LinkTest, RecordingReplaysToTheLiveTrajectoryBitForBit) {
 
 }  // namespace
 }  // namespace cathlab::rig
+
+namespace cathlab::rig {
+namespace {
+
+TEST_F(LinkTest, ARecordingPlayedIntoTheSimulatedRigComesBackTheSame) {
+  // a recorded pass: 400 ms of a push and a twist with a turn-around, 1 kHz, then still
+  std::vector<RigSample> rec;
+  Counts ins(123456);
+  Counts tw(-777);
+  for (std::uint32_t k = 0; k < 400; ++k) {
+    RigSample s;
+    s.seq = k;
+    s.t_us = 5000000 + 1000 * std::uint64_t{k};
+    s.epoch = 1;
+    ins = count_add(ins, k < 250 ? 7 : -3);
+    tw = count_add(tw, static_cast<std::int32_t>(k % 5));
+    s.insertion = ins;
+    s.twist = tw;
+    rec.push_back(s);
+  }
+  const auto want = replay(rec, nominal_calibration(4096, 4096));
+  start();
+  sim_->set_motion(std::make_shared<RecordedMotion>(rec));  // starts with the stream already running
+  const std::int64_t want_ins = 249 * 7 - 150 * 3;          // first sample is the reference
+  std::int64_t lo = 0;
+  std::int64_t hi = 0;
+  ASSERT_TRUE(drain_until([&] {
+    lo = std::min(lo, tracker_.state().insertion_counts);
+    hi = std::max(hi, tracker_.state().insertion_counts);
+    return tracker_.state().insertion_counts == want_ins && received_.size() > 500;
+  })) << tracker_.state().insertion_counts;
+  // the live state ends exactly where replaying the file ends, and passed the same extremes
+  EXPECT_EQ(tracker_.state().insertion.value, want.back().insertion_mm);
+  EXPECT_EQ(tracker_.state().twist.value, want.back().twist_rad);
+  EXPECT_EQ(hi, 249 * 7);
+  EXPECT_EQ(lo, 0);
+  EXPECT_EQ(wrong_, 0);
+}
+
+}  // namespace
+}  // namespace cathlab::rig

@@ -230,7 +230,8 @@ void SimRig::run() {
       int ticks = 0;
       while (now >= next_sample && ticks < 8) {
         MotionSample ms = last_motion_;
-        if (motion_) {
+        // a source starts with the first stream, so a script or recording plays from its start
+        if (motion_ && (motion_started_ || device_.streaming())) {
           if (!motion_started_) {
             motion_started_ = true;
             motion_t0_us_ = next_sample;

@@ -70,7 +70,8 @@ class SimRig {
   std::string port_path() const;
 
   // controls, any thread
-  void set_motion(std::shared_ptr<MotionSource> m);  // nullptr: no source, only steps
+  // nullptr: no source, only steps. A source starts when the device first streams.
+  void set_motion(std::shared_ptr<MotionSource> m);
   void step(std::int64_t insertion_counts, std::int64_t twist_counts, std::uint32_t samples = 0);
   void set_inputs(std::uint32_t levels);
   void set_faults(const FaultConfig& f);
