@@ -41,6 +41,8 @@ class LinkTest : public ::testing::Test {
       if (!truth_.matches(s)) ++wrong_;
       received_.push_back(s);
       tracker_.apply(s);
+      lo_ = std::min(lo_, tracker_.state().insertion_counts);
+      hi_ = std::max(hi_, tracker_.state().insertion_counts);
     }
   }
   bool drain_until(const std::function<bool()>& pred, int timeout_ms = 5000) {
@@ -68,6 +70,8 @@ class LinkTest : public ::testing::Test {
   test::Truth truth_;
   RigTracker tracker_;
   std::vector<RigSample> received_;
+  std::int64_t lo_{0};  // extremes of the tracked insertion over every sample
+  std::int64_t hi_{0};
   int wrong_{0};
 };
 
@@ -462,18 +466,14 @@ TEST_F(LinkTest, ARecordingPlayedIntoTheSimulatedRigComesBackTheSame) {
   start();
   sim_->set_motion(std::make_shared<RecordedMotion>(rec));  // starts with the stream already running
   const std::int64_t want_ins = 249 * 7 - 150 * 3;          // first sample is the reference
-  std::int64_t lo = 0;
-  std::int64_t hi = 0;
   ASSERT_TRUE(drain_until([&] {
-    lo = std::min(lo, tracker_.state().insertion_counts);
-    hi = std::max(hi, tracker_.state().insertion_counts);
     return tracker_.state().insertion_counts == want_ins && received_.size() > 500;
   })) << tracker_.state().insertion_counts;
   // the live state ends exactly where replaying the file ends, and passed the same extremes
   EXPECT_EQ(tracker_.state().insertion.value, want.back().insertion_mm);
   EXPECT_EQ(tracker_.state().twist.value, want.back().twist_rad);
-  EXPECT_EQ(hi, 249 * 7);
-  EXPECT_EQ(lo, 0);
+  EXPECT_EQ(hi_, 249 * 7);
+  EXPECT_EQ(lo_, 0);
   EXPECT_EQ(wrong_, 0);
 }
 
