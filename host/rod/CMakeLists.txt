@@ -1,0 +1,18 @@
+# cathlab_rod: thin-rod finite elements (paper Sec. 4-5, App. B). Eigen + shared units only;
+# no file I/O (the JSON problem loader lives in cathlab_rodio beside it).
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+add_library(cathlab_rod STATIC
+  src/rotation.cpp src/model.cpp src/data.cpp src/element.cpp src/assemble.cpp
+  src/block_tridiag.cpp src/solver.cpp src/compliance.cpp src/reference.cpp)
+target_include_directories(cathlab_rod PUBLIC include PRIVATE src)
+target_link_libraries(cathlab_rod PUBLIC Eigen3::Eigen cathlab_shared)
+cathlab_warnings(cathlab_rod)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/problem_io.cpp)
+# problem files (JSON) -> model + data; only the app and tools link this
+find_package(nlohmann_json 3 REQUIRED)
+add_library(cathlab_rodio STATIC src/problem_io.cpp)
+target_include_directories(cathlab_rodio PUBLIC include)
+target_link_libraries(cathlab_rodio PUBLIC cathlab_rod PRIVATE nlohmann_json::nlohmann_json)
+cathlab_warnings(cathlab_rodio)
+endif()

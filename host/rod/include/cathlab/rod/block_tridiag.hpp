@@ -1,0 +1,30 @@
+// block_tridiag — symmetric block-tridiagonal matrix of 6x6 blocks (one per node) and its
+// block Cholesky factorisation, O(n) time and no allocation after resize().
+//   diag[i] = K_ii, off[i] = K_{i,i+1}; nodes lo..hi take part, the rest are ignored.
+// factor: S_lo = D_lo, C_i = off_{i-1}^T L_{i-1}^{-T}, S_i = D_i - C_i C_i^T, S_i = L_i L_i^T.
+#pragma once
+
+#include <vector>
+
+#include "cathlab/rod/rotation.hpp"
+
+namespace cathlab::rod {
+
+struct BlockTridiag {
+  std::vector<Mat6> diag;  // (n)
+  std::vector<Mat6> off;   // (n) off[i] couples i and i+1; the last is unused
+  std::vector<Mat6> lfac;  // (n) L_i
+  std::vector<Mat6> cfac;  // (n) C_i
+
+  void resize(int n);
+  int size() const { return static_cast<int>(diag.size()); }
+  void set_zero(int lo, int hi);
+  // factors rows lo..hi of (K + shift * diag(K)); false if not positive definite
+  bool factor(int lo, int hi, double shift);
+  // x = K^{-1} b on lo..hi (b and x may alias); needs a successful factor()
+  void solve(int lo, int hi, const std::vector<Vec6>& b, std::vector<Vec6>& x) const;
+  // y = K x on lo..hi (uses diag/off, not the factor)
+  void multiply(int lo, int hi, const std::vector<Vec6>& x, std::vector<Vec6>& y) const;
+};
+
+}  // namespace cathlab::rod

@@ -1,0 +1,123 @@
+// assemble — loops elements (elastic + potential) and nodes (dead loads) into gradient/Hessian.
+#include "cathlab/rod/assemble.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "element.hpp"
+
+namespace cathlab::rod {
+
+namespace {
+
+struct Gauss {
+  int n;
+  double x[4];  // on [0, 1]
+  double w[4];
+};
+inline const Gauss& gauss_rule(int n) {
+  static const Gauss g1{1, {0.5}, {1.0}};
+  static const Gauss g2{2, {0.5 - 0.28867513459481287, 0.5 + 0.28867513459481287}, {0.5, 0.5}};
+  static const Gauss g3{3, {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417},
+                        {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0}};
+  static const Gauss g4{4,
+                        {0.5 - 0.4305681557970263, 0.5 - 0.1699905217924281, 0.5 + 0.1699905217924281,
+                         0.5 + 0.4305681557970263},
+                        {0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269}};
+  if (n <= 1) return g1;
+  if (n == 2) return g2;
+  if (n == 3) return g3;
+  return g4;
+}
+
+}  // namespace
+
+double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
+  const int lo = d.first, hi = m.nnode() - 1;
+  for (int i = lo; i <= hi; ++i) d.grad[i].setZero();
+  if (hessian) d.hess.set_zero(lo, hi);
+  double e_el = 0.0, e_pot = 0.0, e_load = 0.0;
+  const Gauss& gr = gauss_rule(d.gauss_points);
+  detail::ElementEval ev;
+  for (int e = lo; e < hi; ++e) {
+    const ElementProps& ep = m.elem[e];
+    detail::element_eval(m.variant, ep, d.pos[e], d.pos[e + 1], d.rot[e], d.rot[e + 1], hessian, ev);
+    d.strain[e] = ev.strain;
+    d.elem_energy[e] = ev.energy;
+    e_el += ev.energy;
+    d.grad[e] += ev.grad_a;
+    d.grad[e + 1] += ev.grad_b;
+    if (hessian) {
+      d.hess.diag[e] += ev.h_aa;
+      d.hess.off[e] += ev.h_ab;
+      d.hess.diag[e + 1] += ev.h_bb;
+    }
+    // distributed dead load, consistent (linear) lumping
+    if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
+      const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;  // [N] per node
+      e_load -= q.dot(d.pos[e] + d.pos[e + 1]);
+      d.grad[e].head<3>() -= q;
+      d.grad[e + 1].head<3>() -= q;
+    }
+    // external potential along the element, x(s) = (1 - s) p_e + s p_{e+1}
+    if (d.potential != nullptr) {
+      for (int g = 0; g < gr.n; ++g) {
+        const double s = gr.x[g], wl = gr.w[g] * ep.length;
+        const Vec3 x = (1.0 - s) * d.pos[e] + s * d.pos[e + 1];
+        PotentialSample ps;
+        d.potential->sample(x, ep.radius, ps);
+        e_pot += wl * ps.value;
+        d.grad[e].head<3>() += wl * (1.0 - s) * ps.gradient;
+        d.grad[e + 1].head<3>() += wl * s * ps.gradient;
+        if (hessian) {
+          d.hess.diag[e].topLeftCorner<3, 3>() += wl * (1.0 - s) * (1.0 - s) * ps.hessian;
+          d.hess.off[e].topLeftCorner<3, 3>() += wl * (1.0 - s) * s * ps.hessian;
+          d.hess.diag[e + 1].topLeftCorner<3, 3>() += wl * s * s * ps.hessian;
+        }
+      }
+    }
+  }
+  for (int i = lo; i <= hi; ++i) {
+    const Vec3 f = lf * d.force[i], t = lf * d.torque[i];
+    e_load -= f.dot(d.pos[i]) + t.dot(d.spin[i]);
+    d.grad[i].head<3>() -= f;
+    d.grad[i].tail<3>() -= t;
+  }
+  d.elastic_energy = e_el;
+  d.potential_energy = e_pot;
+  d.load_energy = e_load;
+  const double e = e_el + e_pot + e_load;
+  if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+  for (int i = lo; i <= hi; ++i)
+    if (!d.grad[i].allFinite()) return std::numeric_limits<double>::infinity();
+  return e;
+}
+
+double energy_at(const RodModel& m, const RodData& d, double lf, const std::vector<Vec3>& pos,
+                 const std::vector<Mat3>& rot, const std::vector<Vec3>& spin) {
+  const int lo = d.first, hi = m.nnode() - 1;
+  double e = 0.0;
+  const Gauss& gr = gauss_rule(d.gauss_points);
+  for (int el = lo; el < hi; ++el) {
+    const ElementProps& ep = m.elem[el];
+    const Vec6 s = detail::element_strain(m.variant, ep, pos[el], pos[el + 1], rot[el], rot[el + 1]);
+    e += 0.5 * s.dot(ep.k * s);
+    if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
+      const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;
+      e -= q.dot(pos[el] + pos[el + 1]);
+    }
+    if (d.potential != nullptr) {
+      for (int g = 0; g < gr.n; ++g) {
+        const double s0 = gr.x[g];
+        PotentialSample ps;
+        d.potential->sample((1.0 - s0) * pos[el] + s0 * pos[el + 1], ep.radius, ps);
+        e += gr.w[g] * ep.length * ps.value;
+      }
+    }
+  }
+  for (int i = lo; i <= hi; ++i) e -= lf * (d.force[i].dot(pos[i]) + d.torque[i].dot(spin[i]));
+  if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
+  return e;
+}
+
+}  // namespace cathlab::rod

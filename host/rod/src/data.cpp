@@ -1,0 +1,43 @@
+// data — sizing and resetting the mutable rod state.
+#include "cathlab/rod/data.hpp"
+
+namespace cathlab::rod {
+
+void make_data(const RodModel& m, RodData& d) {
+  const int nn = m.nnode(), ne = m.nelem();
+  d.pos.assign(nn, Vec3::Zero());
+  d.rot.assign(nn, Mat3::Identity());
+  d.spin.assign(nn, Vec3::Zero());
+  d.force.assign(nn, Vec3::Zero());
+  d.torque.assign(nn, Vec3::Zero());
+  d.strain.assign(ne, Vec6::Zero());
+  d.elem_energy.assign(ne, 0.0);
+  d.grad.assign(nn, Vec6::Zero());
+  d.step.assign(nn, Vec6::Zero());
+  d.rhs.assign(nn, Vec6::Zero());
+  d.kinv_bt.assign(kMaxConstraints, std::vector<Vec6>(nn, Vec6::Zero()));
+  d.trial_pos = d.pos;
+  d.trial_rot = d.rot;
+  d.trial_spin = d.spin;
+  d.saved_pos = d.pos;
+  d.saved_rot = d.rot;
+  d.saved_spin = d.spin;
+  d.hess.resize(nn);
+  d.constraints.clear();
+  d.constraints.reserve(kMaxConstraints);
+  d.first = 0;
+  d.clamped = true;
+  reset_state(m, d);
+}
+
+void reset_state(const RodModel& m, RodData& d) {
+  for (int i = 0; i < m.nnode(); ++i) {
+    d.pos[i] = m.ref_pos[i];
+    d.rot[i].setIdentity();
+    d.spin[i].setZero();
+  }
+  d.clamp_pos = d.pos[d.first];
+  d.clamp_rot = d.rot[d.first];
+}
+
+}  // namespace cathlab::rod

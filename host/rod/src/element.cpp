@@ -1,0 +1,198 @@
+// element — strain variants (layer 2) and the shared chain rule to node DOFs (layer 1).
+// Derivations are in element.hpp; every block is checked against finite differences in
+// tests/rod/element_test.cpp.
+#include "element.hpp"
+
+#include <cmath>
+
+namespace cathlab::rod::detail {
+
+namespace {
+
+inline Mat3 sym(const Mat3& m) { return 0.5 * (m + m.transpose()); }
+
+// D(g) = d(J_l^{-1}(phi)^T g)/dphi, J_l^{-T} g = g + phi x g / 2 + k (phi (phi.g) - t^2 g)
+inline Mat3 dinvjac(const Vec3& phi, const Vec3& g, const LogJacobianCoeffs& kc) {
+  const double pg = phi.dot(g), t2 = phi.squaredNorm();
+  Mat3 d = -0.5 * hat(g);
+  d += kc.k * (pg * Mat3::Identity() + phi * g.transpose() - 2.0 * g * phi.transpose());
+  d += kc.k1 * (phi * pg - t2 * g) * phi.transpose();
+  return d;
+}
+
+struct Layer2 {
+  Vec6 s;
+  Mat3 s_yu, s_yx, s_wx;  // Jacobian blocks (s_wu = 0)
+  Mat3 h_ux, h_xx;        // contracted Hessian blocks (h_uu = 0)
+};
+
+// exp([psi]) u and its first/second derivatives in psi contracted as needed
+struct HalfRot {
+  Mat3 e;       // exp([psi])
+  Vec3 eu;      // exp([psi]) u
+  Mat3 jpsi;    // d(exp([psi]) u)/dpsi
+};
+
+inline HalfRot half_rotation(const Vec3& psi, const Vec3& u, const RodriguesCoeffs& rc) {
+  HalfRot h;
+  const Mat3 P = hat(psi);
+  h.e = Mat3::Identity() + rc.s * P + rc.b * P * P;
+  h.eu = h.e * u;
+  const Vec3 pxu = psi.cross(u);
+  const double pu = psi.dot(u);
+  h.jpsi = rc.c1 * u * psi.transpose() + rc.s1 * pxu * psi.transpose() - rc.s * hat(u) +
+           rc.b1 * pu * psi * psi.transpose() + rc.b * (psi * u.transpose() + pu * Mat3::Identity());
+  return h;
+}
+
+// Hessians of h = f . exp([psi]) u: (psi, psi) and (psi, u)
+inline void half_rotation_hessian(const Vec3& psi, const Vec3& u, const Vec3& f, const RodriguesCoeffs& rc,
+                                  Mat3& hpp, Mat3& hpu) {
+  const Mat3 I = Mat3::Identity();
+  const Mat3 pp = psi * psi.transpose();
+  const Vec3 uxf = u.cross(f);
+  const double fu = f.dot(u), pw = psi.dot(uxf), pu = psi.dot(u), pf = psi.dot(f);
+  const Vec3 q = pf * u + pu * f;
+  hpp = fu * (rc.c1 * I + rc.c2 * pp) + pw * (rc.s1 * I + rc.s2 * pp) +
+        rc.s1 * (psi * uxf.transpose() + uxf * psi.transpose()) + pu * pf * (rc.b1 * I + rc.b2 * pp) +
+        rc.b1 * (psi * q.transpose() + q * psi.transpose()) + rc.b * (u * f.transpose() + f * u.transpose());
+  hpu = rc.c1 * psi * f.transpose() + rc.s1 * psi * f.cross(psi).transpose() - rc.s * hat(f) +
+        rc.b1 * pf * pp + rc.b * (pf * I + f * psi.transpose());
+}
+
+// layer 2: strain, Jacobian, and (if f != nullptr) Hessian of f . s
+void layer2(Variant v, double l, const Vec3& u, const Mat3& r, const Mat6* k, Layer2& o, bool hessian) {
+  const Mat3 I = Mat3::Identity();
+  const Vec3 d(l, 0.0, 0.0);
+  if (v == Variant::paper) {
+    o.s.head<3>() = u - d;
+    o.s.tail<3>() = vee_skew(r);
+    if (!hessian) return;
+    o.s_yu = I;
+    o.s_yx.setZero();
+    o.s_wx = 0.5 * (r.trace() * I - r);
+    const Vec6 f = (*k) * o.s;
+    const Mat3 p = 0.5 * hat(f.tail<3>()) * r.transpose();
+    o.h_ux.setZero();
+    o.h_xx = sym(p) - p.trace() * I;
+    return;
+  }
+  const Vec3 phi = logmap(r);
+  const double t = phi.norm();
+  if (v == Variant::leftlog) {
+    o.s.head<3>() = u - d;
+    o.s.tail<3>() = phi;
+    if (!hessian) return;
+    const LogJacobianCoeffs kc = log_jacobian_coeffs(t);
+    const Mat3 jinv = I - 0.5 * hat(phi) + kc.k * hat(phi) * hat(phi);
+    o.s_yu = I;
+    o.s_yx.setZero();
+    o.s_wx = jinv;
+    const Vec6 f = (*k) * o.s;
+    const Vec3 gw = f.tail<3>();
+    o.h_ux.setZero();
+    o.h_xx = sym(0.5 * hat(jinv.transpose() * gw) + dinvjac(phi, gw, kc) * jinv);
+    return;
+  }
+  // midpoint: y = exp(-[phi]/2) u - d
+  const Vec3 psi = -0.5 * phi;
+  const RodriguesCoeffs rc = rodrigues_coeffs(0.5 * t);
+  const HalfRot hr = half_rotation(psi, u, rc);
+  o.s.head<3>() = hr.eu - d;
+  o.s.tail<3>() = phi;
+  if (!hessian) return;
+  const LogJacobianCoeffs kc = log_jacobian_coeffs(t);
+  const Mat3 jinv = I - 0.5 * hat(phi) + kc.k * hat(phi) * hat(phi);
+  const Mat3 dy_dphi = -0.5 * hr.jpsi;
+  o.s_yu = hr.e;
+  o.s_yx = dy_dphi * jinv;
+  o.s_wx = jinv;
+  const Vec6 f = (*k) * o.s;
+  const Vec3 fy = f.head<3>(), fw = f.tail<3>();
+  Mat3 hpp, hpu;
+  half_rotation_hessian(psi, u, fy, rc, hpp, hpu);
+  const Mat3 hphiphi = 0.25 * hpp;
+  const Mat3 hphiu = -0.5 * hpu;
+  const Vec3 gphi = fw + dy_dphi.transpose() * fy;
+  o.h_ux = (jinv.transpose() * hphiu).transpose();
+  o.h_xx = sym(jinv.transpose() * hphiphi * jinv + 0.5 * hat(jinv.transpose() * gphi) + dinvjac(phi, gphi, kc) * jinv);
+}
+
+}  // namespace
+
+Vec6 element_strain(Variant v, const ElementProps& ep, const Vec3& pa, const Vec3& pb, const Mat3& ma,
+                    const Mat3& mb) {
+  const Mat3 a = ma * ep.frame;
+  const Mat3 b = mb * ep.frame;
+  Layer2 o;
+  layer2(v, ep.length, a.transpose() * (pb - pa), a.transpose() * b, nullptr, o, false);
+  return o.s;
+}
+
+void element_eval(Variant v, const ElementProps& ep, const Vec3& pa, const Vec3& pb, const Mat3& ma,
+                  const Mat3& mb, bool hessian, ElementEval& out, bool geometric) {
+  const Mat3 a = ma * ep.frame;
+  const Mat3 b = mb * ep.frame;
+  const Vec3 u = a.transpose() * (pb - pa);
+  const Mat3 r = a.transpose() * b;
+  Layer2 o;
+  layer2(v, ep.length, u, r, &ep.k, o, true);
+  const Vec6 f = ep.k * o.s;
+  out.strain = o.s;
+  out.energy = 0.5 * o.s.dot(f);
+  // gradient wrt (u, xi)
+  const Vec3 fy = f.head<3>(), fw = f.tail<3>();
+  const Vec3 gu = o.s_yu.transpose() * fy;
+  const Vec3 gx = o.s_yx.transpose() * fy + o.s_wx.transpose() * fw;
+  // layer 1: gradient wrt (w, alpha, beta)
+  const Vec3 g_w = gu;
+  const Vec3 g_al = gu.cross(u) - gx;
+  const Vec3 g_be = gx;
+  out.grad_a.head<3>() = -(a * g_w);
+  out.grad_a.tail<3>() = a * g_al;
+  out.grad_b.head<3>() = a * g_w;
+  out.grad_b.tail<3>() = a * g_be;
+  if (!hessian) return;
+  // M = S^T K S + H2 in (u, xi)
+  Mat6 s;
+  s.topLeftCorner<3, 3>() = o.s_yu;
+  s.topRightCorner<3, 3>() = o.s_yx;
+  s.bottomLeftCorner<3, 3>().setZero();
+  s.bottomRightCorner<3, 3>() = o.s_wx;
+  Mat6 m = s.transpose() * ep.k * s;
+  const double gk = geometric ? 1.0 : 0.0;
+  if (geometric) {
+    m.topRightCorner<3, 3>() += o.h_ux;
+    m.bottomLeftCorner<3, 3>() += o.h_ux.transpose();
+    m.bottomRightCorner<3, 3>() += o.h_xx;
+  }
+  const Mat3 muu = m.topLeftCorner<3, 3>(), mux = m.topRightCorner<3, 3>();
+  const Mat3 mxu = m.bottomLeftCorner<3, 3>(), mxx = m.bottomRightCorner<3, 3>();
+  const Mat3 U = hat(u);
+  const Mat3 I = Mat3::Identity();
+  // layer 1 blocks in (w, alpha, beta)
+  const Mat3 hww = muu;
+  const Mat3 hwa = muu * U - mux + gk * hat(gu).transpose();
+  const Mat3 hwb = mux;
+  const Mat3 haa = U.transpose() * muu * U - U.transpose() * mux - mxu * U + mxx +
+                   gk * (0.5 * (gu * u.transpose() + u * gu.transpose()) - gu.dot(u) * I);
+  const Mat3 hab = U.transpose() * mux - mxx + gk * 0.5 * hat(gx);
+  const Mat3 hbb = mxx;
+  // to world DOFs: w = A^T (dp_b - dp_a), alpha = A^T a, beta = A^T b
+  auto W = [&a](const Mat3& x) -> Mat3 { return a * x * a.transpose(); };
+  const Mat3 Hww = W(hww), Hwa = W(hwa), Hwb = W(hwb), Haa = W(sym(haa)), Hab = W(hab), Hbb = W(sym(hbb));
+  out.h_aa.topLeftCorner<3, 3>() = Hww;
+  out.h_aa.topRightCorner<3, 3>() = -Hwa;
+  out.h_aa.bottomLeftCorner<3, 3>() = -Hwa.transpose();
+  out.h_aa.bottomRightCorner<3, 3>() = Haa;
+  out.h_ab.topLeftCorner<3, 3>() = -Hww;
+  out.h_ab.topRightCorner<3, 3>() = -Hwb;
+  out.h_ab.bottomLeftCorner<3, 3>() = Hwa.transpose();
+  out.h_ab.bottomRightCorner<3, 3>() = Hab;
+  out.h_bb.topLeftCorner<3, 3>() = Hww;
+  out.h_bb.topRightCorner<3, 3>() = Hwb;
+  out.h_bb.bottomLeftCorner<3, 3>() = Hwb.transpose();
+  out.h_bb.bottomRightCorner<3, 3>() = Hbb;
+}
+
+}  // namespace cathlab::rod::detail
