@@ -33,6 +33,11 @@ inline const Gauss& gauss_rule(int n) {
 }  // namespace
 
 double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
+  return assemble_at(m, d, lf, hessian, d.pos, d.rot, d.spin);
+}
+
+double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const std::vector<Vec3>& pos,
+                   const std::vector<Mat3>& rot, const std::vector<Vec3>& spin) {
   const int lo = d.first, hi = m.nnode() - 1;
   for (int i = lo; i <= hi; ++i) d.grad[i].setZero();
   if (hessian) d.hess.set_zero(lo, hi);
@@ -41,7 +46,7 @@ double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
   detail::ElementEval ev;
   for (int e = lo; e < hi; ++e) {
     const ElementProps& ep = m.elem[e];
-    detail::element_eval(m.variant, ep, d.pos[e], d.pos[e + 1], d.rot[e], d.rot[e + 1], hessian, ev);
+    detail::element_eval(m.variant, ep, pos[e], pos[e + 1], rot[e], rot[e + 1], hessian, ev);
     d.strain[e] = ev.strain;
     d.elem_energy[e] = ev.energy;
     e_el += ev.energy;
@@ -55,7 +60,7 @@ double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
     // distributed dead load, consistent (linear) lumping
     if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
       const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;  // [N] per node
-      e_load -= q.dot(d.pos[e] + d.pos[e + 1]);
+      e_load -= q.dot(pos[e] + pos[e + 1]);
       d.grad[e].head<3>() -= q;
       d.grad[e + 1].head<3>() -= q;
     }
@@ -63,7 +68,7 @@ double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
     if (d.potential != nullptr) {
       for (int g = 0; g < gr.n; ++g) {
         const double s = gr.x[g], wl = gr.w[g] * ep.length;
-        const Vec3 x = (1.0 - s) * d.pos[e] + s * d.pos[e + 1];
+        const Vec3 x = (1.0 - s) * pos[e] + s * pos[e + 1];
         PotentialSample ps;
         d.potential->sample(x, ep.radius, ps);
         e_pot += wl * ps.value;
@@ -79,7 +84,7 @@ double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
   }
   for (int i = lo; i <= hi; ++i) {
     const Vec3 f = lf * d.force[i], t = lf * d.torque[i];
-    e_load -= f.dot(d.pos[i]) + t.dot(d.spin[i]);
+    e_load -= f.dot(pos[i]) + t.dot(spin[i]);
     d.grad[i].head<3>() -= f;
     d.grad[i].tail<3>() -= t;
   }

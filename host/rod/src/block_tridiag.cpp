@@ -11,6 +11,8 @@ void BlockTridiag::resize(int n) {
   off.assign(n, Mat6::Zero());
   lfac.assign(n, Mat6::Zero());
   cfac.assign(n, Mat6::Zero());
+  rot_extra.assign(n, Mat3::Zero());
+  lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
 }
 
 void BlockTridiag::set_zero(int lo, int hi) {
@@ -45,6 +47,7 @@ inline bool chol6(Mat6& a) {
 }  // namespace
 
 bool BlockTridiag::factor(int lo, int hi, double shift) {
+  lu_active = false;
   for (int i = lo; i <= hi; ++i) {
     Mat6 s = diag[i];
     if (shift > 0.0) {
@@ -63,7 +66,35 @@ bool BlockTridiag::factor(int lo, int hi, double shift) {
   return true;
 }
 
+bool BlockTridiag::factor_lu(int lo, int hi, double shift) {
+  // S_lo = D_lo; W_{i-1} = S_{i-1}^{-1} off_{i-1} (kept in cfac); S_i = D_i - off_{i-1}^T W_{i-1}
+  lu_active = true;
+  for (int i = lo; i <= hi; ++i) {
+    Mat6 s = diag[i];
+    s.bottomRightCorner<3, 3>() += rot_extra[i];
+    if (shift > 0.0) {
+      for (int k = 0; k < 6; ++k) s(k, k) += shift * std::abs(diag[i](k, k)) + 1e-300;
+    }
+    if (i > lo) s.noalias() -= off[i - 1].transpose() * cfac[i - 1];
+    lu[i].compute(s);
+    const double piv = lu[i].matrixLU().diagonal().cwiseAbs().minCoeff();
+    const double big = s.cwiseAbs().maxCoeff();
+    if (!(piv > 1e-14 * big) || !std::isfinite(big)) return false;
+    if (i < hi) cfac[i] = lu[i].solve(off[i]);
+  }
+  return true;
+}
+
 void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector<Vec6>& x) const {
+  if (lu_active) {
+    for (int i = lo; i <= hi; ++i) {
+      Vec6 r = b[i];
+      if (i > lo) r.noalias() -= off[i - 1].transpose() * x[i - 1];
+      x[i] = lu[i].solve(r);
+    }
+    for (int i = hi - 1; i >= lo; --i) x[i] -= cfac[i] * x[i + 1];
+    return;
+  }
   // forward: L z = b
   for (int i = lo; i <= hi; ++i) {
     Vec6 r = b[i];

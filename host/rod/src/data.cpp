@@ -19,6 +19,7 @@ void make_data(const RodModel& m, RodData& d) {
   d.trial_pos = d.pos;
   d.trial_rot = d.rot;
   d.trial_spin = d.spin;
+  d.saved_trial_pos = d.pos;
   d.saved_pos = d.pos;
   d.saved_rot = d.rot;
   d.saved_spin = d.spin;

@@ -5,6 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#ifdef ROD_TRACE
+#include <cstdio>
+#endif
 
 namespace cathlab::rod {
 
@@ -39,6 +42,50 @@ const char* check_constraints(const RodModel& m, const RodData& d, int free_lo) 
   return nullptr;
 }
 
+// sum of squared scaled residuals g + B^T lambda (d.grad must be current) and violations
+double residual_merit(const RodModel& m, const RodData& d, const VecC& lam, int lo, int hi,
+                      const std::vector<Vec3>& pos) {
+  double r2 = 0.0;
+  for (int i = lo; i <= hi; ++i) {
+    Vec6 r = d.grad[i];
+    for (int k = 0; k < static_cast<int>(d.constraints.size()); ++k) {
+      const LinearConstraint& c = d.constraints[k];
+      if (c.node_a == i) r += lam(k) * c.coef_a;
+      if (c.node_b == i) r += lam(k) * c.coef_b;
+    }
+    r2 += r.head<3>().squaredNorm() / (m.force_scale * m.force_scale) +
+          r.tail<3>().squaredNorm() / (m.torque_scale * m.torque_scale);
+  }
+  for (const LinearConstraint& c : d.constraints) {
+    const double v = row_residual(c, pos) / m.length;
+    r2 += v * v;
+  }
+  return r2;
+}
+
+// positions only, rotations held: with R fixed every strain's y is linear in p, so one solve
+// minimises the elastic + dead-load energy over positions exactly (the stiff axial/shear modes
+// that make plain Newton crawl through large rotations are relaxed at each trial)
+bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi) {
+  assemble_at(m, d, lf, true, d.trial_pos, d.trial_rot, d.trial_spin);
+  for (int i = lo; i <= hi; ++i) {
+    d.hess.diag[i].bottomRows<3>().setZero();
+    d.hess.diag[i].rightCols<3>().setZero();
+    d.hess.diag[i].bottomRightCorner<3, 3>().setIdentity();
+    d.hess.off[i].bottomRows<3>().setZero();
+    d.hess.off[i].rightCols<3>().setZero();
+    d.rhs[i].head<3>() = -d.grad[i].head<3>();
+    d.rhs[i].tail<3>().setZero();
+  }
+  if (!d.hess.factor(lo, hi, 0.0)) return false;
+  d.hess.solve(lo, hi, d.rhs, d.rhs);
+  for (int i = lo; i <= hi; ++i) {
+    if (!d.rhs[i].allFinite()) return false;
+  }
+  for (int i = lo; i <= hi; ++i) d.trial_pos[i] += d.rhs[i].head<3>();
+  return true;
+}
+
 }  // namespace
 
 Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf) {
@@ -57,19 +104,36 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
   if ((st.error = check_constraints(m, d, lo)) != nullptr) return st;
   const int nc = static_cast<int>(d.constraints.size());
   const double fs = m.force_scale, ts = m.torque_scale;
+  bool torques = false;
+  for (int i = lo; i <= hi; ++i) torques = torques || d.torque[i].squaredNorm() > 0.0;
   double mu = 0.0;
-  double energy = assemble(m, d, lf, true);
-  if (!std::isfinite(energy)) {
-    st.error = "state: energy is not finite at the initial guess";
-    return st;
-  }
-  for (int it = 0; it < s.max_iterations; ++it) {
-    // factor, shifting the diagonal until positive definite
-    bool ok = d.hess.factor(lo, hi, mu);
-    while (!ok) {
-      mu = (mu == 0.0) ? 1e-8 : mu * 10.0;
-      if (mu > 1e8) break;
+  for (int it = 0;; ++it) {
+    const double energy = assemble(m, d, lf, true);
+    if (!std::isfinite(energy)) {
+      if (it == 0) st.error = "state: energy is not finite at the initial guess";
+      break;
+    }
+    bool ok = false;
+    if (torques) {
+      // dead torques: the trivialised gradient moves as G(exp(a) M) = G + (H - [G]/2) a, so the
+      // exact Newton matrix has -[lf tau_i]/2 on each loaded rotation block (non-symmetric, and
+      // its symmetric part may be indefinite where the equilibrium is fine): block LU, and the
+      // line search below works on the residual norm instead of the energy
+      for (int i = lo; i <= hi; ++i) d.hess.rot_extra[i] = -0.5 * hat(lf * d.torque[i]);
+      ok = d.hess.factor_lu(lo, hi, mu);
+      while (!ok) {
+        mu = (mu == 0.0) ? 1e-8 : mu * 10.0;
+        if (mu > 1e8) break;
+        ok = d.hess.factor_lu(lo, hi, mu);
+      }
+    } else {
+      // factor, shifting the diagonal until positive definite
       ok = d.hess.factor(lo, hi, mu);
+      while (!ok) {
+        mu = (mu == 0.0) ? 1e-8 : mu * 10.0;
+        if (mu > 1e8) break;
+        ok = d.hess.factor(lo, hi, mu);
+      }
     }
     if (!ok) break;
     if (mu > 0.0) ++st.shifted_factors;
@@ -91,13 +155,9 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       }
       for (int k = 0; k < nc; ++k)
         for (int j = 0; j < nc; ++j) sc(k, j) = row_dot(d.constraints[k], d.kinv_bt[j]);
-      const Eigen::LDLT<MatC> ldlt(sc);
-      if (ldlt.info() != Eigen::Success) {
-        st.error = "constraints: rows are dependent";
-        break;
-      }
-      lam = ldlt.solve(r);
-      if (!lam.allFinite()) {
+      const Eigen::PartialPivLU<MatC> lu(sc);
+      lam = lu.solve(r);
+      if (!lam.allFinite() || std::abs(sc.determinant()) < 1e-300) {
         st.error = "constraints: rows are dependent";
         break;
       }
@@ -121,11 +181,21 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     for (int k = 0; k < nc; ++k) viol = std::max(viol, std::abs(row_residual(d.constraints[k], d.pos)) / m.length);
     st.residual = std::max(res, viol);
     if (!std::isfinite(st.residual)) break;
-    if (st.residual < std::max(s.tolerance, m.residual_floor)) {
+    const double tol = std::max(s.tolerance, m.residual_floor);
+    double step_size = 0.0;  // [1] largest |dp|/L or |dphi| of the Newton step
+    for (int i = lo; i <= hi; ++i)
+      step_size = std::max({step_size, d.step[i].head<3>().norm() / m.length, d.step[i].tail<3>().norm()});
+    // a residual below tolerance, or a Newton step at round-off of the state (the residual of a
+    // stiff rod cannot drop below eps * EA/l * L, while the step it implies does)
+    if (st.residual < tol || (step_size < 1e-13 && st.residual < std::sqrt(tol))) {
       st.converged = true;
       break;
     }
+    if (st.iterations >= s.max_iterations) break;
     ++st.iterations;
+#ifdef ROD_TRACE
+    std::fprintf(stderr, "it %d res %.3e mu %.1e E %.9e\n", st.iterations, st.residual, mu, energy);
+#endif
     // limit the step, then backtrack on the merit E + lambda.(Bx - b)
     double max_rot = 0.0, max_disp = 0.0;
     double slope = 0.0;
@@ -137,7 +207,8 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     double t = 1.0;
     if (max_rot > s.max_rotation_step) t = s.max_rotation_step / max_rot;
     if (max_disp > s.max_displacement_step * m.length) t = std::min(t, s.max_displacement_step * m.length / max_disp);
-    if (!(slope < 0.0)) {
+    const double rr0 = residual_merit(m, d, lam, lo, hi, d.pos);
+    if (!torques && !(slope < 0.0)) {
       // not a descent direction of the merit: make the matrix more positive and retry
       mu = (mu == 0.0) ? 1e-6 : mu * 10.0;
       ++st.line_search_failures;
@@ -147,6 +218,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     double lam_b = 0.0;  // sum lambda_k B_k . step
     for (int k = 0; k < nc; ++k) lam_b += lam(k) * row_dot(d.constraints[k], d.step);
     const double scale = std::abs(energy) + fs * m.length;
+    const bool relax = s.relax_positions && nc == 0;
     bool accepted = false;
     for (int ls = 0; ls < 40; ++ls) {
       for (int i = 0; i <= hi; ++i) {
@@ -159,7 +231,28 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
         rotate_left(d.trial_rot[i], t * d.step[i].tail<3>());
         d.trial_spin[i] += t * d.step[i].tail<3>();
       }
-      const double et = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
+      double et = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
+      if (relax) {
+        for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
+        if (relax_positions(m, d, lf, lo, hi)) {
+          const double er = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
+          if (std::isfinite(er) && er <= et) et = er;
+          else for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
+        } else {
+          for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
+        }
+      }
+      if (torques) {
+        // Armijo on |r|^2 along the exact Newton direction (slope -2 |r|^2)
+        const double er = assemble_at(m, d, lf, false, d.trial_pos, d.trial_rot, d.trial_spin);
+        const double rr = std::isfinite(er) ? residual_merit(m, d, lam, lo, hi, d.trial_pos) : er;
+        if (std::isfinite(rr) && (rr <= (1.0 - 1e-4 * t) * rr0 || rr < tol * tol)) {
+          accepted = true;
+          break;
+        }
+        t *= 0.5;
+        continue;
+      }
       const double dm = (et - energy) + t * lam_b;
       // below round-off of the energy the Armijo test is noise: accept a decrease-predicting step
       if (std::isfinite(et) && (dm <= 1e-4 * t * slope || -t * slope < 1e-13 * scale)) {
@@ -180,8 +273,6 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       d.spin[i] = d.trial_spin[i];
     }
     if (mu > 0.0) mu = (mu < 1e-7) ? 0.0 : mu * 0.1;
-    energy = assemble(m, d, lf, true);
-    if (!std::isfinite(energy)) break;
   }
   assemble(m, d, lf, false);
   st.energy = d.elastic_energy + d.potential_energy + d.load_energy;

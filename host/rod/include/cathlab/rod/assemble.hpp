@@ -15,6 +15,10 @@ namespace cathlab::rod {
 // d.strain, d.elem_energy and the energy parts. Returns +inf if anything is not finite.
 double assemble(const RodModel& m, RodData& d, double load_factor, bool hessian);
 
+// the same at other state arrays (e.g. a line-search trial); outputs still go to d
+double assemble_at(const RodModel& m, RodData& d, double load_factor, bool hessian, const std::vector<Vec3>& pos,
+                   const std::vector<Mat3>& rot, const std::vector<Vec3>& spin);
+
 // energy only, at the given state arrays (the line search's trial point); no outputs written
 double energy_at(const RodModel& m, const RodData& d, double load_factor, const std::vector<Vec3>& pos,
                  const std::vector<Mat3>& rot, const std::vector<Vec3>& spin);

@@ -4,6 +4,7 @@
 // factor: S_lo = D_lo, C_i = off_{i-1}^T L_{i-1}^{-T}, S_i = D_i - C_i C_i^T, S_i = L_i L_i^T.
 #pragma once
 
+#include <Eigen/LU>
 #include <vector>
 
 #include "cathlab/rod/rotation.hpp"
@@ -15,13 +16,20 @@ struct BlockTridiag {
   std::vector<Mat6> off;   // (n) off[i] couples i and i+1; the last is unused
   std::vector<Mat6> lfac;  // (n) L_i
   std::vector<Mat6> cfac;  // (n) C_i
+  // non-symmetric variant: diag[i] + [0 0; 0 rot_extra[i]] by block LU (Thomas), used when the
+  // Newton matrix carries the skew load stiffness of dead torques
+  std::vector<Mat3> rot_extra;                     // (n)
+  std::vector<Eigen::PartialPivLU<Mat6>> lu;      // (n) LU of the Schur blocks S_i
+  bool lu_active = false;
 
   void resize(int n);
   int size() const { return static_cast<int>(diag.size()); }
   void set_zero(int lo, int hi);
   // factors rows lo..hi of (K + shift * diag(K)); false if not positive definite
   bool factor(int lo, int hi, double shift);
-  // x = K^{-1} b on lo..hi (b and x may alias); needs a successful factor()
+  // block LU of (K + shift diag(K) + rot_extra) on lo..hi; false if a pivot block is singular
+  bool factor_lu(int lo, int hi, double shift);
+  // x = K^{-1} b on lo..hi (b and x may alias); uses the last successful factor()/factor_lu()
   void solve(int lo, int hi, const std::vector<Vec6>& b, std::vector<Vec6>& x) const;
   // y = K x on lo..hi (uses diag/off, not the factor)
   void multiply(int lo, int hi, const std::vector<Vec6>& x, std::vector<Vec6>& y) const;

@@ -75,6 +75,7 @@ struct RodData {
   std::vector<Vec3> trial_pos;
   std::vector<Mat3> trial_rot;
   std::vector<Vec3> trial_spin;
+  std::vector<Vec3> saved_trial_pos;
   std::vector<Vec3> saved_pos;  // load-stepping restore point
   std::vector<Mat3> saved_rot;
   std::vector<Vec3> saved_spin;
