@@ -46,12 +46,13 @@ inline bool chol6(Mat6& a) {
 
 }  // namespace
 
-bool BlockTridiag::factor(int lo, int hi, double shift) {
+bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   lu_active = false;
   for (int i = lo; i <= hi; ++i) {
     Mat6 s = diag[i];
-    if (shift > 0.0) {
-      for (int k = 0; k < 6; ++k) s(k, k) += shift * std::abs(diag[i](k, k)) + 1e-300;
+    for (int k = 0; k < 3; ++k) {
+      s(k, k) += shift_pos;
+      s(k + 3, k + 3) += shift_rot;
     }
     if (i > lo) {
       // C_i^T = L_{i-1}^{-1} off_{i-1}
@@ -66,14 +67,15 @@ bool BlockTridiag::factor(int lo, int hi, double shift) {
   return true;
 }
 
-bool BlockTridiag::factor_lu(int lo, int hi, double shift) {
+bool BlockTridiag::factor_lu(int lo, int hi, double shift_pos, double shift_rot) {
   // S_lo = D_lo; W_{i-1} = S_{i-1}^{-1} off_{i-1} (kept in cfac); S_i = D_i - off_{i-1}^T W_{i-1}
   lu_active = true;
   for (int i = lo; i <= hi; ++i) {
     Mat6 s = diag[i];
     s.bottomRightCorner<3, 3>() += rot_extra[i];
-    if (shift > 0.0) {
-      for (int k = 0; k < 6; ++k) s(k, k) += shift * std::abs(diag[i](k, k)) + 1e-300;
+    for (int k = 0; k < 3; ++k) {
+      s(k, k) += shift_pos;
+      s(k + 3, k + 3) += shift_rot;
     }
     if (i > lo) s.noalias() -= off[i - 1].transpose() * cfac[i - 1];
     lu[i].compute(s);

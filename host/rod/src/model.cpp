@@ -96,13 +96,13 @@ std::string build_model(RodModel& out, const std::vector<Vec3>& ref_pos, const s
     p.k = element_stiffness(variant, l, p.ea, p.ei, p.gj);
     m.length += l;
     emax = std::max(emax, p.ei);
-    eamax = std::max({eamax, p.ea, 12.0 * p.ei / (l * l)});
+    eamax = std::max({eamax, p.ea / l, 12.0 * p.ei / (l * l * l)});
     prev_t = t;
   }
   m.force_scale = emax / (m.length * m.length);
   m.torque_scale = emax / m.length;
-  // y = u - l e_x loses digits to cancellation: forces are known to ~ eps * EA at best
-  m.residual_floor = 32.0 * 2.220446049250313e-16 * eamax / m.force_scale;
+  // y = u - l e_x loses digits to cancellation: forces are known to ~ eps * EA/l * L at best
+  m.residual_floor = 2.220446049250313e-16 * eamax * m.length / m.force_scale;
   out = std::move(m);
   return {};
 }

@@ -106,6 +106,9 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
   const double fs = m.force_scale, ts = m.torque_scale;
   bool torques = false;
   for (int i = lo; i <= hi; ++i) torques = torques || d.torque[i].squaredNorm() > 0.0;
+  // the shift is scaled to the rod's global stiffness (EI/L^3 on positions, EI/L on rotations),
+  // not to diag(K): the axial EA/l there would freeze every translation
+  const double sp = fs / m.length, sr = ts;
   double mu = 0.0;
   for (int it = 0;; ++it) {
     const double energy = assemble(m, d, lf, true);
@@ -120,19 +123,19 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       // its symmetric part may be indefinite where the equilibrium is fine): block LU, and the
       // line search below works on the residual norm instead of the energy
       for (int i = lo; i <= hi; ++i) d.hess.rot_extra[i] = -0.5 * hat(lf * d.torque[i]);
-      ok = d.hess.factor_lu(lo, hi, mu);
+      ok = d.hess.factor_lu(lo, hi, mu * sp, mu * sr);
       while (!ok) {
-        mu = (mu == 0.0) ? 1e-8 : mu * 10.0;
-        if (mu > 1e8) break;
-        ok = d.hess.factor_lu(lo, hi, mu);
+        mu = (mu == 0.0) ? 1e-3 : mu * 10.0;
+        if (mu > 1e12) break;
+        ok = d.hess.factor_lu(lo, hi, mu * sp, mu * sr);
       }
     } else {
       // factor, shifting the diagonal until positive definite
-      ok = d.hess.factor(lo, hi, mu);
+      ok = d.hess.factor(lo, hi, mu * sp, mu * sr);
       while (!ok) {
-        mu = (mu == 0.0) ? 1e-8 : mu * 10.0;
-        if (mu > 1e8) break;
-        ok = d.hess.factor(lo, hi, mu);
+        mu = (mu == 0.0) ? 1e-3 : mu * 10.0;
+        if (mu > 1e12) break;
+        ok = d.hess.factor(lo, hi, mu * sp, mu * sr);
       }
     }
     if (!ok) break;
@@ -181,13 +184,13 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     for (int k = 0; k < nc; ++k) viol = std::max(viol, std::abs(row_residual(d.constraints[k], d.pos)) / m.length);
     st.residual = std::max(res, viol);
     if (!std::isfinite(st.residual)) break;
-    const double tol = std::max(s.tolerance, m.residual_floor);
     double step_size = 0.0;  // [1] largest |dp|/L or |dphi| of the Newton step
     for (int i = lo; i <= hi; ++i)
       step_size = std::max({step_size, d.step[i].head<3>().norm() / m.length, d.step[i].tail<3>().norm()});
     // a residual below tolerance, or a Newton step at round-off of the state (the residual of a
     // stiff rod cannot drop below eps * EA/l * L, while the step it implies does)
-    if (st.residual < tol || (step_size < 1e-13 && st.residual < std::sqrt(tol))) {
+    const double noise = std::max(s.tolerance, 1e3 * m.residual_floor);
+    if (st.residual < s.tolerance || (step_size < 1e-13 && st.residual < noise)) {
       st.converged = true;
       break;
     }
@@ -210,9 +213,9 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     const double rr0 = residual_merit(m, d, lam, lo, hi, d.pos);
     if (!torques && !(slope < 0.0)) {
       // not a descent direction of the merit: make the matrix more positive and retry
-      mu = (mu == 0.0) ? 1e-6 : mu * 10.0;
+      mu = (mu == 0.0) ? 1e-2 : mu * 10.0;
       ++st.line_search_failures;
-      if (mu > 1e8) break;
+      if (mu > 1e12) break;
       continue;
     }
     double lam_b = 0.0;  // sum lambda_k B_k . step
@@ -246,7 +249,8 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
         // Armijo on |r|^2 along the exact Newton direction (slope -2 |r|^2)
         const double er = assemble_at(m, d, lf, false, d.trial_pos, d.trial_rot, d.trial_spin);
         const double rr = std::isfinite(er) ? residual_merit(m, d, lam, lo, hi, d.trial_pos) : er;
-        if (std::isfinite(rr) && (rr <= (1.0 - 1e-4 * t) * rr0 || rr < tol * tol)) {
+        // at the noise floor of the residual the Armijo test is noise: take the Newton step
+        if (std::isfinite(rr) && (rr <= (1.0 - 1e-4 * t) * rr0 || st.residual < noise)) {
           accepted = true;
           break;
         }
@@ -255,7 +259,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       }
       const double dm = (et - energy) + t * lam_b;
       // below round-off of the energy the Armijo test is noise: accept a decrease-predicting step
-      if (std::isfinite(et) && (dm <= 1e-4 * t * slope || -t * slope < 1e-13 * scale)) {
+      if (std::isfinite(et) && (dm <= 1e-4 * t * slope || -t * slope < 1e-13 * scale || st.residual < noise)) {
         accepted = true;
         break;
       }
@@ -263,8 +267,8 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     }
     if (!accepted) {
       ++st.line_search_failures;
-      mu = (mu == 0.0) ? 1e-6 : mu * 10.0;
-      if (mu > 1e8) break;
+      mu = (mu == 0.0) ? 1e-2 : mu * 10.0;
+      if (mu > 1e12) break;
       continue;
     }
     for (int i = lo; i <= hi; ++i) {
@@ -272,7 +276,12 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       d.rot[i] = d.trial_rot[i];
       d.spin[i] = d.trial_spin[i];
     }
-    if (mu > 0.0) mu = (mu < 1e-7) ? 0.0 : mu * 0.1;
+    // Levenberg-Marquardt style: an indefinite matrix whose shifted step had to be cut hard
+    // asks for more shift (a smaller, better-aimed step); a full step lets the shift decay
+    if (mu > 0.0) {
+      if (t < 0.25) mu = std::min(mu * 10.0, 1e10);  // cut by the line search or the step limit
+      else mu = (mu < 1e-3) ? 0.0 : mu * 0.1;
+    }
   }
   assemble(m, d, lf, false);
   st.energy = d.elastic_energy + d.potential_energy + d.load_energy;

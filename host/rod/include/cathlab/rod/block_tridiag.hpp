@@ -25,10 +25,10 @@ struct BlockTridiag {
   void resize(int n);
   int size() const { return static_cast<int>(diag.size()); }
   void set_zero(int lo, int hi);
-  // factors rows lo..hi of (K + shift * diag(K)); false if not positive definite
-  bool factor(int lo, int hi, double shift);
-  // block LU of (K + shift diag(K) + rot_extra) on lo..hi; false if a pivot block is singular
-  bool factor_lu(int lo, int hi, double shift);
+  // factors rows lo..hi of K + diag(shift_pos I3, shift_rot I3) per node; false if not SPD
+  bool factor(int lo, int hi, double shift_pos = 0.0, double shift_rot = 0.0);
+  // block LU of K + shifts + rot_extra on lo..hi; false if a pivot block is singular
+  bool factor_lu(int lo, int hi, double shift_pos = 0.0, double shift_rot = 0.0);
   // x = K^{-1} b on lo..hi (b and x may alias); uses the last successful factor()/factor_lu()
   void solve(int lo, int hi, const std::vector<Vec6>& b, std::vector<Vec6>& x) const;
   // y = K x on lo..hi (uses diag/off, not the factor)

@@ -57,7 +57,7 @@ struct RodModel {
   double length = 0.0;                  // [m] sum of l_e
   double force_scale = 1.0;             // [N] max EI / L^2, for dimensionless residuals
   double torque_scale = 1.0;            // [N m] max EI / L
-  double residual_floor = 0.0;          // [1] round-off level of the residual (max EA/force_scale * 32 eps)
+  double residual_floor = 0.0;          // [1] round-off level of the residual (eps * max(EA/l) * L / force_scale)
 
   int nnode() const { return static_cast<int>(ref_pos.size()); }
   int nelem() const { return static_cast<int>(elem.size()); }
