@@ -1,5 +1,5 @@
 # the cathlab program: one executable, one subcommand per tool (see src/commands.cpp)
-add_executable(cathlab src/main.cpp src/commands.cpp src/demo_cmd.cpp)
+add_executable(cathlab src/main.cpp src/commands.cpp src/demo_cmd.cpp src/rod_cmd.cpp)
 target_include_directories(cathlab PRIVATE src)
-target_link_libraries(cathlab PRIVATE cathlab_shared)
+target_link_libraries(cathlab PRIVATE cathlab_shared cathlab_rodio nlohmann_json::nlohmann_json)
 cathlab_warnings(cathlab)

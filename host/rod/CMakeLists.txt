@@ -10,7 +10,8 @@ cathlab_warnings(cathlab_rod)
 
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/problem_io.cpp)
 # problem files (JSON) -> model + data; only the app and tools link this
-find_package(nlohmann_json 3 REQUIRED)
+# GLOBAL: the app (configured before this folder) prints JSON with it too
+find_package(nlohmann_json 3 REQUIRED GLOBAL)
 add_library(cathlab_rodio STATIC src/problem_io.cpp)
 target_include_directories(cathlab_rodio PUBLIC include)
 target_link_libraries(cathlab_rodio PUBLIC cathlab_rod PRIVATE nlohmann_json::nlohmann_json)

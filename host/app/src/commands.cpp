@@ -4,10 +4,12 @@
 namespace cathlab::app {
 
 int demo_main(int argc, char** argv);
+int rod_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
       {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
+      {"rod", "solve a static rod problem from JSON (docs/rod.md)", rod_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
