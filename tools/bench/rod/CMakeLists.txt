@@ -1,0 +1,13 @@
+# rod benchmarks: one Newton iteration (assemble + factor + solve) vs n, and the accuracy/time
+# sweep that feeds plot_rod.py. Scenes come from tests/rod/scenes.hpp (shared with the tests).
+cathlab_benchmark(bench_rod newton_bench.cpp LIBS cathlab_rod)
+target_include_directories(bench_rod PRIVATE ${PROJECT_SOURCE_DIR}/tests/rod)
+target_compile_definitions(bench_rod PRIVATE CATHLAB_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+cathlab_warnings(bench_rod)
+
+add_executable(rod_sweep rod_sweep.cpp)
+target_link_libraries(rod_sweep PRIVATE cathlab_rod)
+target_include_directories(rod_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/rod)
+target_compile_definitions(rod_sweep PRIVATE CATHLAB_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+set_target_properties(rod_sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+cathlab_warnings(rod_sweep)
