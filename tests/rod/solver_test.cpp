@@ -207,5 +207,34 @@ TEST(Solver, RodRestsOnAPotentialFloor) {
   EXPECT_LT(d.pos.back().y(), floor.level + m.elem.back().radius);
 }
 
+TEST(Solver, FeedingInAtTheInsertionNode) {
+  // a 40-element catheter of which the distal 10 elements are in the body; feed in 5 more one
+  // node at a time, pushing the clamp along the insertion axis; the active rod stays in
+  // equilibrium under a tip load and nothing outside the active range is touched
+  RodModel m = test::straight_rod(40, Variant::midpoint);
+  RodData d;
+  make_data(m, d);
+  ASSERT_TRUE(set_first_active(m, d, 30));
+  d.force.back() = Vec3(0, -0.01, 0);
+  ASSERT_TRUE(solve(m, d, SolverSettings{}).converged);
+  const Vec3 outside = d.pos[5];
+  for (int k = 1; k <= 5; ++k) {
+    ASSERT_TRUE(set_first_active(m, d, 30 - k));
+    // the new insertion node sits where the sheath is: push the rod forward by one element
+    d.clamp_pos = m.ref_pos[30];
+    d.clamp_rot.setIdentity();
+    place_rigidly(m, d);  // the paper's placement without contact, then relaxation
+    const Status st = solve(m, d, SolverSettings{});
+    ASSERT_TRUE(st.converged) << k;
+    EXPECT_LT(st.iterations, 5);
+  }
+  EXPECT_EQ(d.pos[5], outside);
+  EXPECT_FALSE(set_first_active(m, d, 40));
+  // 15 elements (0.375 m) out of the sheath at x = 0.75: a cantilever, E = P^2 L^3 / (6 EI)
+  EXPECT_NEAR(d.pos.back().x(), 0.75 + 0.375, 1e-6);
+  const double len = 0.375, p = 0.01;
+  EXPECT_NEAR(d.elastic_energy, p * p * len * len * len / 6.0, 1e-3 * p * p * len * len * len / 6.0);
+}
+
 }  // namespace
 }  // namespace cathlab::rod

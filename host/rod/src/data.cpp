@@ -41,4 +41,20 @@ void reset_state(const RodModel& m, RodData& d) {
   d.clamp_rot = d.rot[d.first];
 }
 
+bool set_first_active(const RodModel& m, RodData& d, int first) {
+  if (first < 0 || first > m.nnode() - 2) return false;
+  const int old = d.first;
+  const Vec3 po = d.pos[old], qo = m.ref_pos[old];
+  const Mat3 mo = d.rot[old];
+  for (int i = first; i < old; ++i) {
+    d.pos[i] = po + mo * (m.ref_pos[i] - qo);
+    d.rot[i] = mo;
+    d.spin[i] = d.spin[old];
+  }
+  d.first = first;
+  d.clamp_pos = d.pos[first];
+  d.clamp_rot = d.rot[first];
+  return true;
+}
+
 }  // namespace cathlab::rod

@@ -153,21 +153,26 @@ void element_eval(Variant v, const ElementProps& ep, const Vec3& pa, const Vec3&
   out.grad_b.head<3>() = a * g_w;
   out.grad_b.tail<3>() = a * g_be;
   if (!hessian) return;
-  // M = S^T K S + H2 in (u, xi)
-  Mat6 s;
-  s.topLeftCorner<3, 3>() = o.s_yu;
-  s.topRightCorner<3, 3>() = o.s_yx;
-  s.bottomLeftCorner<3, 3>().setZero();
-  s.bottomRightCorner<3, 3>() = o.s_wx;
-  Mat6 m = s.transpose() * ep.k * s;
+  // M = S^T K S + H2 in (u, xi), by 3x3 blocks (S_wu = 0; paper/leftlog have S_yu = I, S_yx = 0)
+  const Mat3 k11 = ep.k.topLeftCorner<3, 3>(), k12 = ep.k.topRightCorner<3, 3>();
+  const Mat3 k22 = ep.k.bottomRightCorner<3, 3>();
+  Mat3 muu, mux, mxx;
+  if (v == Variant::midpoint) {
+    const Mat3 t1 = k11 * o.s_yx + k12 * o.s_wx;
+    muu.noalias() = o.s_yu.transpose() * k11 * o.s_yu;
+    mux.noalias() = o.s_yu.transpose() * t1;
+    mxx.noalias() = o.s_yx.transpose() * t1 + o.s_wx.transpose() * (k12.transpose() * o.s_yx + k22 * o.s_wx);
+  } else {
+    muu = k11;
+    mux.noalias() = k12 * o.s_wx;
+    mxx.noalias() = o.s_wx.transpose() * k22 * o.s_wx;
+  }
   const double gk = geometric ? 1.0 : 0.0;
   if (geometric) {
-    m.topRightCorner<3, 3>() += o.h_ux;
-    m.bottomLeftCorner<3, 3>() += o.h_ux.transpose();
-    m.bottomRightCorner<3, 3>() += o.h_xx;
+    mux += o.h_ux;
+    mxx += o.h_xx;
   }
-  const Mat3 muu = m.topLeftCorner<3, 3>(), mux = m.topRightCorner<3, 3>();
-  const Mat3 mxu = m.bottomLeftCorner<3, 3>(), mxx = m.bottomRightCorner<3, 3>();
+  const Mat3 mxu = mux.transpose();
   const Mat3 U = hat(u);
   const Mat3 I = Mat3::Identity();
   // layer 1 blocks in (w, alpha, beta)

@@ -89,6 +89,13 @@ void make_data(const RodModel& m, RodData& d);
 // reference state (p = q, M = I, spin = 0) for all nodes; clamp pose set to node `first`'s
 void reset_state(const RodModel& m, RodData& d);
 
+// moves the insertion node to `first` (feeding the catheter in when it decreases, pulling it
+// back when it increases); newly active nodes are laid out rigidly with the old insertion
+// node's frame along the reference, so their elements start unstrained. The clamp is set to the
+// new insertion node's pose (the caller then prescribes the sheath pose). No allocation.
+// Returns false (and changes nothing) if first is outside 0 .. nnode-2.
+bool set_first_active(const RodModel& m, RodData& d, int first);
+
 // elastic work-conjugate helpers for callers: world tangent/material frame of element e
 inline Mat3 element_frame(const RodModel& m, const RodData& d, int e) { return d.rot[e] * m.elem[e].frame; }
 
