@@ -33,11 +33,13 @@ constexpr SeriesTable make_table(int offset) {  // a_k = (-1)^k / (2k + offset)!
 constexpr SeriesTable kCos = make_table(0), kSin = make_table(1), kVers = make_table(2);
 
 inline void eval_series(const SeriesTable& tb, double t2, double& f, double& f1, double& f2) {
-  // horner in t^2; f1 starts at k = 1, f2 at k = 2
+  // horner in t^2; f1 starts at k = 1, f2 at k = 2. Below t = 0.3 (element rotations in
+  // practice) 7 terms leave < 1e-17 relative
+  const int nt = t2 < 0.09 ? 7 : kTerms;
   f = 0.0, f1 = 0.0, f2 = 0.0;
-  for (int k = kTerms - 1; k >= 0; --k) f = f * t2 + tb.f[k];
-  for (int k = kTerms - 1; k >= 1; --k) f1 = f1 * t2 + tb.f1[k];
-  for (int k = kTerms - 1; k >= 2; --k) f2 = f2 * t2 + tb.f2[k];
+  for (int k = nt - 1; k >= 0; --k) f = f * t2 + tb.f[k];
+  for (int k = nt - 1; k >= 1; --k) f1 = f1 * t2 + tb.f1[k];
+  for (int k = nt - 1; k >= 2; --k) f2 = f2 * t2 + tb.f2[k];
 }
 
 }  // namespace
