@@ -77,19 +77,26 @@ def main():
     if len(sys.argv) > 3:
         with open(sys.argv[3]) as f:
             data = json.load(f)
-        per = defaultdict(list)
+        # CPU time (the machine is shared: wall time includes waiting); the median of
+        # repetitions when the run has aggregates
+        per = defaultdict(dict)
         for bm in data["benchmarks"]:
             name = bm["name"]
-            if not name.startswith("BM_NewtonIteration/") or bm.get("run_type") == "aggregate":
+            if not name.startswith("BM_NewtonIteration/"):
+                continue
+            if bm.get("run_type") == "aggregate" and bm.get("aggregate_name") != "median":
                 continue
             _, n, v = name.split("/")[:3]
-            t_ns = bm["real_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[bm["time_unit"]]
-            per[bm.get("label", v)].append((int(n), t_ns))
-        for label, pts in sorted(per.items()):
-            pts.sort()
+            v = v.split("_")[0]
+            t_ns = bm["cpu_time"] * {"ns": 1, "us": 1e3, "ms": 1e6}[bm["time_unit"]]
+            label = bm.get("label") or v
+            if bm.get("run_type") == "aggregate" or int(n) not in per[label]:
+                per[label][int(n)] = t_ns
+        for label, d in sorted(per.items()):
+            pts = sorted(d.items())
             slope = fit_slope([p[0] for p in pts], [p[1] for p in pts])
             figs = ", ".join(f"n={n}: {t / 1e3:.1f} us ({t / n:.0f} ns/elem)" for n, t in pts)
-            print(f"newton iteration [{label}]: {figs}; fitted exponent {slope:.3f}")
+            print(f"newton iteration [{label}] cpu: {figs}; fitted exponent {slope:.3f}")
     return 0
 
 
