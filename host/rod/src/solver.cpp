@@ -77,8 +77,41 @@ bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi) {
     d.rhs[i].head<3>() = -d.grad[i].head<3>();
     d.rhs[i].tail<3>().setZero();
   }
-  if (!d.hess.factor(lo, hi, 0.0)) return false;
+  if (!d.hess.factor(lo, hi)) return false;
   d.hess.solve(lo, hi, d.rhs, d.rhs);
+  // constraint rows with a position part are restored exactly (rotation parts: held anyway)
+  int rows[kMaxConstraints];
+  int nr = 0;
+  for (int k = 0; k < static_cast<int>(d.constraints.size()); ++k) {
+    const LinearConstraint& c = d.constraints[k];
+    if (c.coef_a.head<3>().squaredNorm() + (c.node_b >= 0 ? c.coef_b.head<3>().squaredNorm() : 0.0) > 0.0)
+      rows[nr++] = k;
+  }
+  if (nr > 0) {
+    auto pos_part = [](const Vec6& v) {
+      Vec6 r = v;
+      r.tail<3>().setZero();
+      return r;
+    };
+    MatC sc(nr, nr);
+    VecC r(nr);
+    for (int a = 0; a < nr; ++a) {
+      const LinearConstraint& c = d.constraints[rows[a]];
+      std::vector<Vec6>& y = d.kinv_bt[a];
+      for (int i = lo; i <= hi; ++i) y[i].setZero();
+      y[c.node_a] += pos_part(c.coef_a);
+      if (c.node_b >= 0) y[c.node_b] += pos_part(c.coef_b);
+      d.hess.solve(lo, hi, y, y);
+      r(a) = row_dot(c, d.rhs) - row_residual(c, d.trial_pos);
+    }
+    for (int a = 0; a < nr; ++a)
+      for (int b = 0; b < nr; ++b) sc(a, b) = row_dot(d.constraints[rows[a]], d.kinv_bt[b]);
+    const Eigen::PartialPivLU<MatC> lu(sc);
+    const VecC lam = lu.solve(r);
+    if (!lam.allFinite()) return false;
+    for (int a = 0; a < nr; ++a)
+      for (int i = lo; i <= hi; ++i) d.rhs[i] -= lam(a) * d.kinv_bt[a][i];
+  }
   for (int i = lo; i <= hi; ++i) {
     if (!d.rhs[i].allFinite()) return false;
   }
@@ -221,7 +254,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     double lam_b = 0.0;  // sum lambda_k B_k . step
     for (int k = 0; k < nc; ++k) lam_b += lam(k) * row_dot(d.constraints[k], d.step);
     const double scale = std::abs(energy) + fs * m.length;
-    const bool relax = s.relax_positions && nc == 0;
+    const bool relax = s.relax_positions;
     bool accepted = false;
     for (int ls = 0; ls < 40; ++ls) {
       for (int i = 0; i <= hi; ++i) {
@@ -309,7 +342,8 @@ Status solve(const RodModel& m, RodData& d, const SolverSettings& s) {
   const Mat3 r_start = d.rot[d.first], r_target = d.clamp_rot;
   const Vec3 r_delta = logmap(r_start.transpose() * r_target);
   double lf = 0.0;
-  double dl = 1.0 / std::max(1, s.load_steps);
+  const double dl0 = 1.0 / std::max(1, s.load_steps);
+  double dl = dl0;
   int cuts = 0;
   while (lf < 1.0) {
     const double target = std::min(1.0, lf + dl);
@@ -334,6 +368,7 @@ Status solve(const RodModel& m, RodData& d, const SolverSettings& s) {
     if (st.converged) {
       lf = target;
       ++total.load_increments;
+      dl = std::min(2.0 * dl, dl0);  // after a cut, grow back toward the planned increment
       continue;
     }
     d.pos = d.saved_pos;

@@ -20,7 +20,7 @@ struct SolverSettings {
   double max_displacement_step = 0.25;  // [1] largest nodal displacement per iteration / L
   int load_steps = 1;              // initial number of equal load increments
   int max_cuts = 12;               // halvings of a failed load increment before giving up
-  bool relax_positions = true;     // re-solve positions at each line-search trial (no constraints)
+  bool relax_positions = true;     // re-solve positions (with constraint rows) at each trial
 };
 
 struct Status {

@@ -1,0 +1,113 @@
+// invariants the navigation loop relies on: a sized RodData solves without touching the heap,
+// results are bit-for-bit repeatable, and forces are equal and opposite.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <cstring>
+#include <new>
+
+#include "cathlab/rod/solver.hpp"
+#include "scenes.hpp"
+
+// counts every heap allocation in this test binary (only read around the calls under test)
+static std::atomic<long> g_allocs{0};
+void* operator new(std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t n) { return operator new(n); }
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete[](void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+
+namespace cathlab::rod {
+namespace {
+
+struct Wall : ExternalPotential {  // a soft floor under the rod
+  void sample(const Vec3& p, double r, PotentialSample& o) const override {
+    const double pen = (-0.1 + r) - p.y();
+    if (pen <= 0.0) return;
+    o.value = 0.5e3 * pen * pen;
+    o.gradient = Vec3(0, -1e3 * pen, 0);
+    o.hessian(1, 1) = 1e3;
+  }
+};
+
+TEST(Invariants, SolveAllocatesNothingOnceSized) {
+  RodModel m = test::straight_rod(50, Variant::midpoint);
+  RodData d;
+  make_data(m, d);
+  Wall wall;
+  d.potential = &wall;
+  d.force.back() = Vec3(0, -2.0, 0.3);
+  d.torque.back() = Vec3(0.1, 0, 0);  // exercises the block-LU path
+  LinearConstraint c;
+  c.node_a = 25;
+  c.coef_a << 0, 0, 1, 0, 0, 0;
+  d.constraints.push_back(c);
+  SolverSettings s;
+  s.load_steps = 2;
+  const long before = g_allocs.load();
+  const Status st = solve(m, d, s);
+  ASSERT_TRUE(set_first_active(m, d, 10));
+  place_rigidly(m, d);
+  const Status st2 = newton(m, d, s, 1.0);
+  const long after = g_allocs.load();
+  EXPECT_TRUE(st.converged);
+  EXPECT_TRUE(st2.converged);
+  EXPECT_EQ(after - before, 0);
+}
+
+TEST(Invariants, DeterministicBitForBit) {
+  auto run = [] {
+    RodModel m = test::straight_rod(40, Variant::midpoint);
+    RodData d;
+    make_data(m, d);
+    d.force.back() = Vec3(0.3, -3.0, 1.0);
+    d.torque.back() = Vec3(0.2, 0.1, 0.0);
+    SolverSettings s;
+    s.load_steps = 3;
+    solve(m, d, s);
+    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the state bytes
+    for (int i = 0; i < m.nnode(); ++i) {
+      unsigned char buf[sizeof(double) * 12];
+      std::memcpy(buf, d.pos[i].data(), sizeof(double) * 3);
+      std::memcpy(buf + 24, d.rot[i].data(), sizeof(double) * 9);
+      for (unsigned char b : buf) h = (h ^ b) * 1099511628211ull;
+    }
+    return h;
+  };
+  EXPECT_EQ(run(), run());
+}
+
+TEST(Invariants, InternalForcesBalanceTheLoads) {
+  // at equilibrium the clamp reaction (the elastic gradient at the clamped node) balances the
+  // applied loads: sum of forces and of moments about the clamp vanish
+  RodModel m = test::straight_rod(30, Variant::leftlog);
+  RodData d;
+  make_data(m, d);
+  d.force[15] = Vec3(0.2, -1.0, 0.4);
+  d.force.back() = Vec3(0, 0.5, -0.2);
+  ASSERT_TRUE(solve(m, d, SolverSettings{}).converged);
+  assemble(m, d, 1.0, false);
+  // the total gradient at the clamped node is the reaction the clamp supplies; with the loads
+  // it must sum to zero in force and in moment about the origin (the elastic energy is
+  // invariant under rigid motions)
+  Vec3 f = d.grad[0].head<3>(), t = d.grad[0].tail<3>() + d.pos[0].cross(d.grad[0].head<3>());
+  double scale = 0.0;
+  for (int i = 0; i < m.nnode(); ++i) {
+    f += d.force[i];
+    t += d.pos[i].cross(d.force[i]) + d.torque[i];
+    scale += d.force[i].norm();
+  }
+  EXPECT_LT(f.norm(), 1e-9 * scale);
+  EXPECT_LT(t.norm(), 1e-9 * scale);
+  // and the free nodes are in equilibrium
+  for (int i = 1; i < m.nnode(); ++i) EXPECT_LT(d.grad[i].norm(), 1e-6 * scale);
+}
+
+}  // namespace
+}  // namespace cathlab::rod
