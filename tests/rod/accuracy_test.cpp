@@ -177,6 +177,32 @@ TEST(Accuracy, EulerColumnBucklingLoad) {
   }
 }
 
+TEST(Accuracy, EulerColumnByPerturbationAndContinuation) {
+  // a lateral imperfection Q = 1e-6 P at the tip and load stepping from 0: below P_cr the tip
+  // stays (nearly) straight, just above it the column takes the post-buckled branch. The table's
+  // 20 deg point is at P/P_cr = 1.01539687; near the bifurcation P/P_cr = 1 + theta^2/8, so the
+  // 32-element P_cr error (+2.0e-4, measured above) moves theta by ~ 4 * 2e-4 / theta = 0.13 deg
+  const double pcr = kPi * kPi / 4.0;
+  const int n = 32;
+  auto tip_angle = [&](double ratio) {
+    RodModel m = test::straight_rod(n, Variant::midpoint, 1.0, 1.0, kSlender);
+    RodData d;
+    make_data(m, d);
+    const double p = ratio * pcr;
+    d.force.back() = Vec3(-p, 1e-6 * p, 0);
+    SolverSettings s;
+    s.load_steps = 20;
+    const Status st = solve(m, d, s);
+    EXPECT_TRUE(st.converged) << ratio;
+    return std::abs(d.spin.back().z());
+  };
+  EXPECT_LT(tip_angle(0.98), 1e-3);  // pre-buckling: the imperfection alone, amplified ~50x
+  const double th = tip_angle(1.01539687);
+  std::printf("continuation: midpoint n=32, Q = 1e-6 P: tip angle %.3f deg at P/Pcr = 1.0154 (table 20)\n",
+              th * 180.0 / kPi);
+  EXPECT_NEAR(th * 180.0 / kPi, 20.0, 0.5);
+}
+
 TEST(Accuracy, EulerColumnPostBuckledPoint) {
   // 100 deg tip rotation row: P/Pcr = 1.51838879, lateral w/L = 0.79153950, axial u/L = 0.65101070
   const auto rows = test::read_csv("euler_column_postbuckling.csv");

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <numbers>
 #include <random>
 
 #include "cathlab/rod/solver.hpp"
@@ -62,6 +63,35 @@ TEST(Compliance, CompositionEqualsCondensationOnCurvedDeformedChains) {
       EXPECT_LT((c - ref).norm(), 1e-9 * ref.norm()) << variant_name(v) << " span " << a << ".." << b;
     }
   }
+}
+
+TEST(Compliance, SmallLoadOnPreformedArcMatchesNewton) {
+  // a quarter-circle reference (R = 0.2 m) clamped at node 0: the Newton response to a small tip
+  // force and torque equals the composed compliance of the reference configuration to O(load)
+  std::vector<Vec3> q;
+  const int n = 24;
+  for (int i = 0; i <= n; ++i) {
+    const double th = 0.5 * std::numbers::pi * i / n;
+    q.emplace_back(0.2 * std::sin(th), 0.2 * (1 - std::cos(th)), 0.0);
+  }
+  std::vector<Section> secs(n, test::section_for(1e-3, 0.3, 1e5));
+  RodModel m;
+  ASSERT_EQ(build_model(m, q, secs, Variant::midpoint), "");
+  RodData d;
+  make_data(m, d);
+  const Mat6 c = span_compliance(m, d, 0, n);
+  Vec6 load;
+  load << 1e-7, -2e-7, 3e-7, 1e-8, -1e-8, 2e-8;
+  d.force.back() = load.head<3>();
+  d.torque.back() = load.tail<3>();
+  SolverSettings s;
+  s.tolerance = 1e-13;
+  ASSERT_TRUE(solve(m, d, s).converged);
+  Vec6 resp;
+  resp << d.pos.back() - q.back(), d.spin.back();
+  const Vec6 lin = c * load;
+  // second-order terms are ~ |lin|^2 / R relative: far below 1e-4 here
+  EXPECT_LT((resp - lin).norm(), 1e-4 * lin.norm());
 }
 
 }  // namespace
