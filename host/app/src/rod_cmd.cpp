@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <numbers>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -14,6 +15,8 @@
 namespace cathlab::app {
 
 namespace {
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
 void rod_usage(std::FILE* f) {
   std::fprintf(f,
@@ -101,7 +104,7 @@ int rod_main(int argc, char** argv) {
     j["wall_time_ms"] = ms;
     auto nodes = nlohmann::ordered_json::array();
     for (int i = first; i < m.nnode(); ++i) {
-      const rod::Vec3 p = d.pos[i] * 1e3, r = rod::logmap(d.rot[i]) * (180.0 / M_PI), s = d.spin[i] * (180.0 / M_PI);
+      const rod::Vec3 p = d.pos[i] * 1e3, r = rod::logmap(d.rot[i]) * kDegPerRad, s = d.spin[i] * kDegPerRad;
       nodes.push_back({{"node", i},
                        {"position_mm", {p.x(), p.y(), p.z()}},
                        {"rotation_deg", {r.x(), r.y(), r.z()}},
@@ -116,7 +119,7 @@ int rod_main(int argc, char** argv) {
     std::printf("energy %.9e J  elastic %.9e J  wall %.3f ms\n", st.energy, st.elastic_energy, ms);
     std::printf("%6s %14s %14s %14s %12s %12s %12s\n", "node", "x_mm", "y_mm", "z_mm", "rx_deg", "ry_deg", "rz_deg");
     for (int i = first; i < m.nnode(); ++i) {
-      const rod::Vec3 p = d.pos[i] * 1e3, r = rod::logmap(d.rot[i]) * (180.0 / M_PI);
+      const rod::Vec3 p = d.pos[i] * 1e3, r = rod::logmap(d.rot[i]) * kDegPerRad;
       std::printf("%6d %14.6f %14.6f %14.6f %12.6f %12.6f %12.6f\n", i, p.x(), p.y(), p.z(), r.x(), r.y(), r.z());
     }
   }
