@@ -1,0 +1,395 @@
+// solver — Newton iteration (assemble, factor, constrained solve, line search) and load stepping.
+#include "cathlab/rod/solver.hpp"
+
+#include <Eigen/Cholesky>
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#ifdef ROD_TRACE
+#include <cstdio>
+#endif
+
+namespace cathlab::rod {
+
+namespace {
+
+using MatC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraints, kMaxConstraints>;
+using VecC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraints, 1>;
+
+// B_k . x for a step x (both parts)
+inline double row_dot(const LinearConstraint& c, const std::vector<Vec6>& x) {
+  double r = c.coef_a.dot(x[c.node_a]);
+  if (c.node_b >= 0) r += c.coef_b.dot(x[c.node_b]);
+  return r;
+}
+
+// value - B_k,pos . p: what the step must add along the row
+inline double row_residual(const LinearConstraint& c, const std::vector<Vec3>& pos) {
+  double r = c.value - c.coef_a.head<3>().dot(pos[c.node_a]);
+  if (c.node_b >= 0) r -= c.coef_b.head<3>().dot(pos[c.node_b]);
+  return r;
+}
+
+const char* check_constraints(const RodModel& m, const RodData& d, int free_lo) {
+  if (static_cast<int>(d.constraints.size()) > kMaxConstraints) return "constraints: more than kMaxConstraints rows";
+  for (const LinearConstraint& c : d.constraints) {
+    if (c.node_a < free_lo || c.node_a >= m.nnode()) return "constraints: node_a outside the free nodes";
+    if (c.node_b != -1 && (c.node_b < free_lo || c.node_b >= m.nnode()))
+      return "constraints: node_b outside the free nodes";
+    if (!c.coef_a.allFinite() || !c.coef_b.allFinite() || !std::isfinite(c.value))
+      return "constraints: non-finite coefficient";
+  }
+  return nullptr;
+}
+
+// sum of squared scaled residuals g + B^T lambda (d.grad must be current) and violations
+double residual_merit(const RodModel& m, const RodData& d, const VecC& lam, int lo, int hi,
+                      const std::vector<Vec3>& pos) {
+  double r2 = 0.0;
+  for (int i = lo; i <= hi; ++i) {
+    Vec6 r = d.grad[i];
+    for (int k = 0; k < static_cast<int>(d.constraints.size()); ++k) {
+      const LinearConstraint& c = d.constraints[k];
+      if (c.node_a == i) r += lam(k) * c.coef_a;
+      if (c.node_b == i) r += lam(k) * c.coef_b;
+    }
+    r2 += r.head<3>().squaredNorm() / (m.force_scale * m.force_scale) +
+          r.tail<3>().squaredNorm() / (m.torque_scale * m.torque_scale);
+  }
+  for (const LinearConstraint& c : d.constraints) {
+    const double v = row_residual(c, pos) / m.length;
+    r2 += v * v;
+  }
+  return r2;
+}
+
+// positions only, rotations held: with R fixed every strain's y is linear in p, so one solve
+// minimises the elastic + dead-load energy over positions exactly (the stiff axial/shear modes
+// that make plain Newton crawl through large rotations are relaxed at each trial)
+bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi) {
+  assemble_at(m, d, lf, true, d.trial_pos, d.trial_rot, d.trial_spin);
+  for (int i = lo; i <= hi; ++i) {
+    d.hess.diag[i].bottomRows<3>().setZero();
+    d.hess.diag[i].rightCols<3>().setZero();
+    d.hess.diag[i].bottomRightCorner<3, 3>().setIdentity();
+    d.hess.off[i].bottomRows<3>().setZero();
+    d.hess.off[i].rightCols<3>().setZero();
+    d.rhs[i].head<3>() = -d.grad[i].head<3>();
+    d.rhs[i].tail<3>().setZero();
+  }
+  if (!d.hess.factor(lo, hi)) return false;
+  d.hess.solve(lo, hi, d.rhs, d.rhs);
+  // constraint rows with a position part are restored exactly (rotation parts: held anyway)
+  int rows[kMaxConstraints];
+  int nr = 0;
+  for (int k = 0; k < static_cast<int>(d.constraints.size()); ++k) {
+    const LinearConstraint& c = d.constraints[k];
+    if (c.coef_a.head<3>().squaredNorm() + (c.node_b >= 0 ? c.coef_b.head<3>().squaredNorm() : 0.0) > 0.0)
+      rows[nr++] = k;
+  }
+  if (nr > 0) {
+    auto pos_part = [](const Vec6& v) {
+      Vec6 r = v;
+      r.tail<3>().setZero();
+      return r;
+    };
+    MatC sc(nr, nr);
+    VecC r(nr);
+    for (int a = 0; a < nr; ++a) {
+      const LinearConstraint& c = d.constraints[rows[a]];
+      std::vector<Vec6>& y = d.kinv_bt[a];
+      for (int i = lo; i <= hi; ++i) y[i].setZero();
+      y[c.node_a] += pos_part(c.coef_a);
+      if (c.node_b >= 0) y[c.node_b] += pos_part(c.coef_b);
+      d.hess.solve(lo, hi, y, y);
+      r(a) = row_dot(c, d.rhs) - row_residual(c, d.trial_pos);
+    }
+    for (int a = 0; a < nr; ++a)
+      for (int b = 0; b < nr; ++b) sc(a, b) = row_dot(d.constraints[rows[a]], d.kinv_bt[b]);
+    const Eigen::PartialPivLU<MatC> lu(sc);
+    const VecC lam = lu.solve(r);
+    if (!lam.allFinite()) return false;
+    for (int a = 0; a < nr; ++a)
+      for (int i = lo; i <= hi; ++i) d.rhs[i] -= lam(a) * d.kinv_bt[a][i];
+  }
+  for (int i = lo; i <= hi; ++i) {
+    if (!d.rhs[i].allFinite()) return false;
+  }
+  for (int i = lo; i <= hi; ++i) d.trial_pos[i] += d.rhs[i].head<3>();
+  return true;
+}
+
+}  // namespace
+
+Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf) {
+  Status st;
+  st.load_factor = lf;
+  const int hi = m.nnode() - 1;
+  if (d.first < 0 || d.first >= hi) {
+    st.error = "first: the active range needs at least one element";
+    return st;
+  }
+  if (d.clamped) {
+    d.pos[d.first] = d.clamp_pos;
+    d.rot[d.first] = d.clamp_rot;
+  }
+  const int lo = d.clamped ? d.first + 1 : d.first;
+  if ((st.error = check_constraints(m, d, lo)) != nullptr) return st;
+  const int nc = static_cast<int>(d.constraints.size());
+  const double fs = m.force_scale, ts = m.torque_scale;
+  bool torques = false;
+  for (int i = lo; i <= hi; ++i) torques = torques || d.torque[i].squaredNorm() > 0.0;
+  // the shift is scaled to the rod's global stiffness (EI/L^3 on positions, EI/L on rotations),
+  // not to diag(K): the axial EA/l there would freeze every translation
+  const double sp = fs / m.length, sr = ts;
+  double mu = 0.0;
+  for (int it = 0;; ++it) {
+    const double energy = assemble(m, d, lf, true);
+    if (!std::isfinite(energy)) {
+      if (it == 0) st.error = "state: energy is not finite at the initial guess";
+      break;
+    }
+    bool ok = false;
+    if (torques) {
+      // dead torques: the trivialised gradient moves as G(exp(a) M) = G + (H - [G]/2) a, so the
+      // exact Newton matrix has -[lf tau_i]/2 on each loaded rotation block (non-symmetric, and
+      // its symmetric part may be indefinite where the equilibrium is fine): block LU, and the
+      // line search below works on the residual norm instead of the energy
+      for (int i = lo; i <= hi; ++i) d.hess.rot_extra[i] = -0.5 * hat(lf * d.torque[i]);
+      ok = d.hess.factor_lu(lo, hi, mu * sp, mu * sr);
+      while (!ok) {
+        mu = (mu == 0.0) ? 1e-3 : mu * 10.0;
+        if (mu > 1e12) break;
+        ok = d.hess.factor_lu(lo, hi, mu * sp, mu * sr);
+      }
+    } else {
+      // factor, shifting the diagonal until positive definite
+      ok = d.hess.factor(lo, hi, mu * sp, mu * sr);
+      while (!ok) {
+        mu = (mu == 0.0) ? 1e-3 : mu * 10.0;
+        if (mu > 1e12) break;
+        ok = d.hess.factor(lo, hi, mu * sp, mu * sr);
+      }
+    }
+    if (!ok) break;
+    if (mu > 0.0) ++st.shifted_factors;
+    // unconstrained step, then the constraint correction (eq. 25 via the Schur complement)
+    for (int i = lo; i <= hi; ++i) d.rhs[i] = -d.grad[i];
+    d.hess.solve(lo, hi, d.rhs, d.step);
+    VecC lam = VecC::Zero(nc);
+    if (nc > 0) {
+      MatC sc(nc, nc);
+      VecC r(nc);
+      for (int k = 0; k < nc; ++k) {
+        std::vector<Vec6>& y = d.kinv_bt[k];
+        for (int i = lo; i <= hi; ++i) y[i].setZero();
+        const LinearConstraint& c = d.constraints[k];
+        y[c.node_a] += c.coef_a;
+        if (c.node_b >= 0) y[c.node_b] += c.coef_b;
+        d.hess.solve(lo, hi, y, y);
+        r(k) = row_dot(c, d.step) - row_residual(c, d.pos);
+      }
+      for (int k = 0; k < nc; ++k)
+        for (int j = 0; j < nc; ++j) sc(k, j) = row_dot(d.constraints[k], d.kinv_bt[j]);
+      const Eigen::PartialPivLU<MatC> lu(sc);
+      lam = lu.solve(r);
+      if (!lam.allFinite() || std::abs(sc.determinant()) < 1e-300) {
+        st.error = "constraints: rows are dependent";
+        break;
+      }
+      for (int k = 0; k < nc; ++k)
+        for (int i = lo; i <= hi; ++i) d.step[i] -= lam(k) * d.kinv_bt[k][i];
+    }
+    for (int k = 0; k < nc; ++k) d.lambda[k] = lam(k);
+    // residual of the first-order conditions, g + B^T lambda, and constraint violation
+    double res = 0.0;
+    for (int i = lo; i <= hi; ++i) d.rhs[i] = d.grad[i];
+    for (int k = 0; k < nc; ++k) {
+      const LinearConstraint& c = d.constraints[k];
+      d.rhs[c.node_a] += lam(k) * c.coef_a;
+      if (c.node_b >= 0) d.rhs[c.node_b] += lam(k) * c.coef_b;
+    }
+    for (int i = lo; i <= hi; ++i) {
+      res = std::max(res, d.rhs[i].head<3>().cwiseAbs().maxCoeff() / fs);
+      res = std::max(res, d.rhs[i].tail<3>().cwiseAbs().maxCoeff() / ts);
+    }
+    double viol = 0.0;
+    for (int k = 0; k < nc; ++k) viol = std::max(viol, std::abs(row_residual(d.constraints[k], d.pos)) / m.length);
+    st.residual = std::max(res, viol);
+    if (!std::isfinite(st.residual)) break;
+    double step_size = 0.0;  // [1] largest |dp|/L or |dphi| of the Newton step
+    for (int i = lo; i <= hi; ++i)
+      step_size = std::max({step_size, d.step[i].head<3>().norm() / m.length, d.step[i].tail<3>().norm()});
+    // a residual below tolerance, or a Newton step at round-off of the state (the residual of a
+    // stiff rod cannot drop below eps * EA/l * L, while the step it implies does)
+    const double noise = std::max(s.tolerance, 1e3 * m.residual_floor);
+    if (st.residual < s.tolerance || (step_size < 1e-13 && st.residual < noise)) {
+      st.converged = true;
+      break;
+    }
+    if (st.iterations >= s.max_iterations) break;
+    ++st.iterations;
+#ifdef ROD_TRACE
+    std::fprintf(stderr, "it %d res %.3e mu %.1e E %.9e\n", st.iterations, st.residual, mu, energy);
+#endif
+    // limit the step, then backtrack on the merit E + lambda.(Bx - b)
+    double max_rot = 0.0, max_disp = 0.0;
+    double slope = 0.0;
+    for (int i = lo; i <= hi; ++i) {
+      max_disp = std::max(max_disp, d.step[i].head<3>().norm());
+      max_rot = std::max(max_rot, d.step[i].tail<3>().norm());
+      slope += d.rhs[i].dot(d.step[i]);
+    }
+    double t = 1.0;
+    if (max_rot > s.max_rotation_step) t = s.max_rotation_step / max_rot;
+    if (max_disp > s.max_displacement_step * m.length) t = std::min(t, s.max_displacement_step * m.length / max_disp);
+    const double rr0 = residual_merit(m, d, lam, lo, hi, d.pos);
+    if (!torques && !(slope < 0.0)) {
+      // not a descent direction of the merit: make the matrix more positive and retry
+      mu = (mu == 0.0) ? 1e-2 : mu * 10.0;
+      ++st.line_search_failures;
+      if (mu > 1e12) break;
+      continue;
+    }
+    double lam_b = 0.0;  // sum lambda_k B_k . step
+    for (int k = 0; k < nc; ++k) lam_b += lam(k) * row_dot(d.constraints[k], d.step);
+    const double scale = std::abs(energy) + fs * m.length;
+    const bool relax = s.relax_positions;
+    bool accepted = false;
+    for (int ls = 0; ls < 40; ++ls) {
+      for (int i = 0; i <= hi; ++i) {
+        d.trial_pos[i] = d.pos[i];
+        d.trial_rot[i] = d.rot[i];
+        d.trial_spin[i] = d.spin[i];
+      }
+      for (int i = lo; i <= hi; ++i) {
+        d.trial_pos[i] += t * d.step[i].head<3>();
+        rotate_left(d.trial_rot[i], t * d.step[i].tail<3>());
+        d.trial_spin[i] += t * d.step[i].tail<3>();
+      }
+      double et = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
+      if (relax) {
+        for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
+        if (relax_positions(m, d, lf, lo, hi)) {
+          const double er = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
+          if (std::isfinite(er) && er <= et) et = er;
+          else for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
+        } else {
+          for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
+        }
+      }
+      if (torques) {
+        // Armijo on |r|^2 along the exact Newton direction (slope -2 |r|^2)
+        const double er = assemble_at(m, d, lf, false, d.trial_pos, d.trial_rot, d.trial_spin);
+        const double rr = std::isfinite(er) ? residual_merit(m, d, lam, lo, hi, d.trial_pos) : er;
+        // at the noise floor of the residual the Armijo test is noise: take the Newton step
+        if (std::isfinite(rr) && (rr <= (1.0 - 1e-4 * t) * rr0 || st.residual < noise)) {
+          accepted = true;
+          break;
+        }
+        t *= 0.5;
+        continue;
+      }
+      const double dm = (et - energy) + t * lam_b;
+      // below round-off of the energy the Armijo test is noise: accept a decrease-predicting step
+      if (std::isfinite(et) && (dm <= 1e-4 * t * slope || -t * slope < 1e-13 * scale || st.residual < noise)) {
+        accepted = true;
+        break;
+      }
+      t *= 0.5;
+    }
+    if (!accepted) {
+      ++st.line_search_failures;
+      mu = (mu == 0.0) ? 1e-2 : mu * 10.0;
+      if (mu > 1e12) break;
+      continue;
+    }
+    for (int i = lo; i <= hi; ++i) {
+      d.pos[i] = d.trial_pos[i];
+      d.rot[i] = d.trial_rot[i];
+      d.spin[i] = d.trial_spin[i];
+    }
+    // Levenberg-Marquardt style: an indefinite matrix whose shifted step had to be cut hard
+    // asks for more shift (a smaller, better-aimed step); a full step lets the shift decay
+    if (mu > 0.0) {
+      if (t < 0.25) mu = std::min(mu * 10.0, 1e10);  // cut by the line search or the step limit
+      else mu = (mu < 1e-3) ? 0.0 : mu * 0.1;
+    }
+  }
+  assemble(m, d, lf, false);
+  st.energy = d.elastic_energy + d.potential_energy + d.load_energy;
+  st.elastic_energy = d.elastic_energy;
+  return st;
+}
+
+void place_rigidly(const RodModel& m, RodData& d) {
+  const int f = d.first;
+  const Mat3 g = d.clamp_rot * d.rot[f].transpose();
+  const Vec3 p0 = d.pos[f];
+  const Vec3 dphi = logmap(g);
+  for (int i = f; i < m.nnode(); ++i) {
+    d.pos[i] = d.clamp_pos + g * (d.pos[i] - p0);
+    d.rot[i] = g * d.rot[i];
+    d.spin[i] += dphi;
+  }
+  d.rot[f] = d.clamp_rot;
+}
+
+Status solve(const RodModel& m, RodData& d, const SolverSettings& s) {
+  Status total;
+  // clamp ramp: from the entry pose of node `first` to the target
+  const Vec3 p_start = d.pos[d.first], p_target = d.clamp_pos;
+  const Mat3 r_start = d.rot[d.first], r_target = d.clamp_rot;
+  const Vec3 r_delta = logmap(r_start.transpose() * r_target);
+  double lf = 0.0;
+  const double dl0 = 1.0 / std::max(1, s.load_steps);
+  double dl = dl0;
+  int cuts = 0;
+  while (lf < 1.0) {
+    const double target = std::min(1.0, lf + dl);
+    if (d.clamped) {
+      d.clamp_pos = p_start + target * (p_target - p_start);
+      d.clamp_rot = (target >= 1.0) ? r_target : Mat3(r_start * expmap(target * r_delta));
+    }
+    d.saved_pos = d.pos;  // sizes equal: no allocation
+    d.saved_rot = d.rot;
+    d.saved_spin = d.spin;
+    const Status st = newton(m, d, s, target);
+    total.iterations += st.iterations;
+    total.shifted_factors += st.shifted_factors;
+    total.line_search_failures += st.line_search_failures;
+    total.residual = st.residual;
+    total.energy = st.energy;
+    total.elastic_energy = st.elastic_energy;
+    if (st.error != nullptr) {
+      total.error = st.error;
+      return total;
+    }
+    if (st.converged) {
+      lf = target;
+      ++total.load_increments;
+      dl = std::min(2.0 * dl, dl0);  // after a cut, grow back toward the planned increment
+      continue;
+    }
+    d.pos = d.saved_pos;
+    d.rot = d.saved_rot;
+    d.spin = d.saved_spin;
+    ++total.cuts;
+    if (++cuts > s.max_cuts) break;
+    dl *= 0.5;
+  }
+  total.load_factor = lf;
+  total.converged = (lf >= 1.0);
+  if (d.clamped && !total.converged) {  // leave the clamp where the state is
+    d.clamp_pos = d.pos[d.first];
+    d.clamp_rot = d.rot[d.first];
+  }
+  if (!total.converged) {
+    assemble(m, d, lf, false);
+    total.energy = d.elastic_energy + d.potential_energy + d.load_energy;
+    total.elastic_energy = d.elastic_energy;
+  }
+  return total;
+}
+
+}  // namespace cathlab::rod
