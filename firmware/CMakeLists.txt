@@ -15,6 +15,8 @@ target_link_libraries(cathlab_fw_logic PUBLIC cathlab_shared)
 target_compile_definitions(cathlab_fw_logic PUBLIC CATHLAB_FW_VERSION="${PROJECT_VERSION}")
 target_compile_options(cathlab_fw_logic PRIVATE -fno-exceptions -fno-rtti)
 cathlab_warnings(cathlab_fw_logic)
+# the App on a simulated board, for the host's simulated rig
+add_subdirectory(boards/host_sim)
 
 if(NOT CATHLAB_FIRMWARE)
   return()

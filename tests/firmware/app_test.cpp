@@ -355,6 +355,43 @@ TEST_F(AppTest, PingAnswersWithTokenAndDeviceTime) {
   EXPECT_EQ(d.pongs[0].t_us, 3000u);
 }
 
+// a host whose deframer is mid-frame (it joined the line during a frame, or noise ate a
+// delimiter) must still decode a reply: DeviceInfo and Pong are led by a delimiter (boot too)
+TEST_F(AppTest, RepliesAreLedByADelimiterSoAHostMidFrameDecodesThem) {
+  app_.init();
+  ASSERT_FALSE(fake::board().tx.empty());
+  EXPECT_EQ(fake::board().tx.front(), 0x00);  // boot: delimiter, then DeviceInfo
+  boot_ = host_.drain();
+  ASSERT_EQ(boot_.infos.size(), 1u);
+  for (const auto& c : {fake::cmd_info(), fake::cmd_ping(77)}) {
+    host_.send(c);
+    app_.poll();
+    const std::vector<std::uint8_t> reply = fake::board().tx;
+    host_.drain();
+    ASSERT_GT(reply.size(), 2u);
+    EXPECT_EQ(reply.front(), 0x00);
+    // a fresh decoder that has seen the first bytes of some frame (no delimiter yet)
+    cathlab::wire::DeviceMessageDecoder mid;
+    const std::uint8_t junk[] = {0x00, 0x07, 0x31, 0x42};
+    int got = 0;
+    mid.feed(junk, sizeof junk, [&](const cathlab_rig_DeviceMessage&) { ++got; });
+    mid.feed(reply.data(), reply.size(), [&](const cathlab_rig_DeviceMessage& m) {
+      ++got;
+      EXPECT_NE(m.which_body, cathlab_rig_DeviceMessage_frame_tag);
+    });
+    EXPECT_EQ(got, 1);
+  }
+  // frames follow each other with no extra delimiter (the previous frame's ends them)
+  host_.send(fake::cmd_start());
+  app_.poll();
+  host_.drain();
+  step();
+  const std::vector<std::uint8_t> frame = fake::board().tx;
+  ASSERT_GT(frame.size(), 2u);
+  EXPECT_NE(frame.front(), 0x00);
+  EXPECT_EQ(frame.back(), 0x00);
+}
+
 TEST_F(AppTest, MissedTicksShowAsSeqGapAndSampleOverrun) {
   boot();
   command(fake::cmd_start());

@@ -20,9 +20,7 @@ void App::init() {
   debounce_.set_period(period_of_rate(rate_hz_));
   if (board_reset_was_watchdog()) status_.raise(Fault::kWatchdogReset);
 
-  // one delimiter so that the host's deframer starts clean, then the announcement
-  const std::uint8_t delim = wire::kDelimiter;
-  if (board_uart_tx_free() >= 1) board_uart_write(&delim, 1);
+  // the announcement (led by a delimiter, like every reply: the host's deframer starts clean)
   send_info();
 
   g_app = this;

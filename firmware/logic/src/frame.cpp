@@ -80,7 +80,7 @@ void App::send_info() {
   i.device_uid = board_device_uid();
   i.status = status_.bits();
   i.streaming = streaming();
-  send(msg);
+  send(msg, true);
 }
 
 void App::send_pong(std::uint32_t token) {
@@ -88,18 +88,24 @@ void App::send_pong(std::uint32_t token) {
   msg.which_body = cathlab_rig_DeviceMessage_pong_tag;
   msg.body.pong.token = token;
   msg.body.pong.t_us = board_time_us();
-  send(msg);
+  send(msg, true);
 }
 
-bool App::send(const wire::DeviceMessage& msg) {
-  std::uint8_t buf[wire::kMaxDeviceFrameBytes];
-  const std::size_t n = wire::encode_device_message(msg, buf, sizeof buf);
+// replies (DeviceInfo, Pong) are led by a delimiter: a host that has just connected, or whose
+// deframer was left mid-frame by line noise, decodes the reply instead of discarding it as the
+// tail of a frame (for DeviceInfo that would cost a handshake retry). An idle delimiter is no
+// error and costs one byte on rare messages; frames, sent back to back, need none.
+bool App::send(const wire::DeviceMessage& msg, bool lead_delimiter) {
+  std::uint8_t buf[1 + wire::kMaxDeviceFrameBytes];
+  const std::size_t lead = lead_delimiter ? 1u : 0u;
+  buf[0] = wire::kDelimiter;
+  const std::size_t n = wire::encode_device_message(msg, buf + lead, sizeof buf - lead);
   // n == 0 cannot happen with bounded fields; treat it like a full ring rather than assert
-  if (n == 0 || board_uart_tx_free() < n) {
+  if (n == 0 || board_uart_tx_free() < lead + n) {
     status_.raise(Fault::kTxDropped);
     return false;
   }
-  board_uart_write(buf, n);
+  board_uart_write(buf, lead + n);
   return true;
 }
 

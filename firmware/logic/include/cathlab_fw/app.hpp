@@ -84,7 +84,7 @@ class App {
   void send_frame(const Snapshot& s);
   void send_info();
   void send_pong(std::uint32_t token);
-  bool send(const wire::DeviceMessage& msg);
+  bool send(const wire::DeviceMessage& msg, bool lead_delimiter = false);
 
   const BoardInfo* board_{nullptr};
   BenchEncoder bench_;
