@@ -1,6 +1,7 @@
 # cathlab_rig: the host side of the rig wire — byte ports (libserialport, POSIX tty/pty), the
 # link (handshake, reader thread, reconnect, statistics), calibration, the simulated rig,
-# recordings. No SDL, no physics.
+# recordings. No SDL, no physics. The simulated rig runs the firmware's App on its host board
+# (cathlab_fw_sim: only that board's header, board.h and the App are seen from here).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBSERIALPORT REQUIRED IMPORTED_TARGET libserialport)
 find_package(nlohmann_json 3 REQUIRED)
@@ -16,12 +17,11 @@ add_library(cathlab_rig STATIC
   src/rig_input.cpp
   src/calibration.cpp
   src/calibration_io.cpp
-  src/sim_device.cpp
   src/sim_rig.cpp
   src/motion.cpp
   src/recording.cpp
   src/soak.cpp)
 target_include_directories(cathlab_rig PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_rig PUBLIC cathlab_shared Threads::Threads
-                      PRIVATE PkgConfig::LIBSERIALPORT nlohmann_json::nlohmann_json)
+                      PRIVATE cathlab_fw_sim PkgConfig::LIBSERIALPORT nlohmann_json::nlohmann_json)
 cathlab_warnings(cathlab_rig)

@@ -252,12 +252,12 @@ TEST_F(LinkTest, ReopensThePortAfterALongStall) {
 
 TEST_F(LinkTest, ASlowRateIsNotAStall) {
   LinkConfig lc;
-  lc.rate_hz = 10;  // 100 ms between frames, twice the stall timeout
-  lc.stall_timeout_ms = 50;
+  lc.rate_hz = 100;  // the firmware's slowest rate: 10 ms between frames, twice the stall timeout
+  lc.stall_timeout_ms = 5;
   start({}, lc);
   ASSERT_TRUE(streaming_frames(8));
   const LinkStats st = link_->stats();
-  EXPECT_EQ(received_.back().sample_period_us, 100000u);
+  EXPECT_EQ(received_.back().sample_period_us, 10000u);
   EXPECT_EQ(st.stalls, 0u);
   EXPECT_EQ(st.lost, 0u);
 }

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "cathlab/wire/protocol_version.hpp"
@@ -38,6 +39,10 @@ struct Link::Connection {
   std::int64_t window_start_ns{0};
   std::uint64_t window_frames{0};
   std::int64_t period_ns{0};  // the device's sample period, from its frames
+  // a requested rate's period, until a frame reports it: the firmware applies set_rate at a
+  // tick boundary (the first frames still carry the old period), so a slower rate would
+  // otherwise look like a stall between the last old-period frame and the first new one
+  std::int64_t requested_period_ns{0};
   std::vector<std::uint8_t> pending;  // bytes read after the DeviceInfo in the handshake's last read
 };
 
@@ -274,7 +279,8 @@ bool Link::handshake(BytePort& port, Connection& c) {
                       std::to_string(info.min_rate_hz) + ".." + std::to_string(info.max_rate_hz) +
                       " Hz; keeping " + std::to_string(info.sample_rate_hz) + " Hz");
           } else {
-            c.period_ns = std::max(c.period_ns, 1000000000 / std::int64_t{cfg_.rate_hz});
+            c.requested_period_ns = 1000000000 / std::int64_t{cfg_.rate_hz};
+            c.period_ns = std::max(c.period_ns, c.requested_period_ns);
             wire::HostCommand sr = command_of(cathlab_rig_HostCommand_set_rate_tag);
             sr.body.set_rate.rate_hz = cfg_.rate_hz;
             if (!write_command(port, sr)) return false;
@@ -324,6 +330,11 @@ void Link::on_message(BytePort& port, Connection& c, const wire::DeviceMessage& 
       ++c.window_frames;
       c.last_frame_ns = arrival_ns;
       c.period_ns = std::int64_t{f.sample_period_us} * 1000;
+      if (c.requested_period_ns != 0) {
+        // rounded to the microsecond by the device
+        if (std::abs(c.period_ns - c.requested_period_ns) < 1000) c.requested_period_ns = 0;
+        c.period_ns = std::max(c.period_ns, c.requested_period_ns);
+      }
       if (c.stalled) {
         c.stalled = false;
         set_state(LinkState::kStreaming);

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "cathlab/rig/port.hpp"
+#include "cathlab_fw/sim_board.hpp"
 
 namespace cathlab::rig {
 namespace {
@@ -16,11 +17,91 @@ std::int64_t steady_us() {
       .count();
 }
 
+constexpr int kBurst = 8;  // ticks per loop pass the main loop keeps up with
+
 }  // namespace
 
-SimRig::SimRig(SimRigConfig cfg) : cfg_(std::move(cfg)), device_(cfg_.device), rng_(cfg_.faults.seed) {
+void validate(const SimDeviceConfig& c) {
+  if (c.rate_hz < fw::kMinRateHz || c.rate_hz > fw::kMaxRateHz)
+    throw std::invalid_argument("SimDeviceConfig.rate_hz: must be in [" + std::to_string(fw::kMinRateHz) + ", " +
+                                std::to_string(fw::kMaxRateHz) + "] Hz (the firmware's range)");
+  fw::sim::SimBoardConfig b;
+  b.board_id = c.board_id;
+  b.counts_per_rev[fw::kInsertion] = c.insertion_counts_per_rev;
+  b.counts_per_rev[fw::kTwist] = c.twist_counts_per_rev;
+  try {
+    fw::sim::validate(b);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("SimDeviceConfig: ") + e.what());
+  }
+}
+
+namespace {
+
+fw::sim::SimBoardConfig board_config(const SimDeviceConfig& c) {
+  fw::sim::SimBoardConfig b;
+  b.board_id = c.board_id;
+  b.counts_per_rev[fw::kInsertion] = c.insertion_counts_per_rev;
+  b.counts_per_rev[fw::kTwist] = c.twist_counts_per_rev;
+  b.device_uid = c.device_uid;
+  b.bench_encoder = c.bench_encoder;
+  return b;
+}
+
+}  // namespace
+
+SimFirmware::SimFirmware(const SimDeviceConfig& cfg) {
+  validate(cfg);
+  board_ = std::make_unique<fw::sim::SimBoard>(
+      board_config(cfg), [] { return std::size_t{1} << 20; },
+      [this](const std::uint8_t* p, std::size_t n) { out_.insert(out_.end(), p, p + n); });
+  board_->power_on(0);
+}
+
+SimFirmware::~SimFirmware() = default;
+
+std::vector<std::uint8_t> SimFirmware::feed(const std::uint8_t* data, std::size_t n, TimeUs now_us) {
+  board_->receive(data, n);
+  board_->poll(now_us);
+  std::vector<std::uint8_t> out;
+  out.swap(out_);
+  return out;
+}
+
+bool SimFirmware::streaming() const { return board_->app().streaming(); }
+std::uint64_t SimFirmware::commands() const {
+  return std::uint64_t{board_->app().commands_ok()} + board_->app().commands_rejected();
+}
+
+SimRig::SimRig(SimRigConfig cfg) : cfg_(std::move(cfg)), rng_(cfg_.faults.seed) {
+  validate(cfg_.device);
   faults_ = cfg_.faults;
   open_pty();
+  board_ = std::make_unique<fw::sim::SimBoard>(
+      board_config(cfg_.device), [this] { return tx_free(); }, [this](const std::uint8_t* p, std::size_t n) { on_tx(p, n); });
+  std::lock_guard<std::mutex> lock(mutex_);
+  boot(0);
+}
+
+// power-on of the box (mutex_ held)
+void SimRig::boot(TimeUs now_us) {
+  if (board_->app_running()) commands_before_ += board_->app().commands_ok() + board_->app().commands_rejected();
+  now_us_ = now_us;
+  expected_seq_ = 0;
+  tx_dropped_seen_ = 0;
+  tx_decoder_.resync();
+  board_->power_on(now_us);
+  if (cfg_.device.rate_hz != fw::kDefaultRateHz) {
+    // the configured rate, as a host would have set it
+    wire::HostCommand c = cathlab_rig_HostCommand_init_zero;
+    c.which_body = cathlab_rig_HostCommand_set_rate_tag;
+    c.body.set_rate.rate_hz = cfg_.device.rate_hz;
+    std::uint8_t buf[1 + wire::kMaxHostFrameBytes];
+    buf[0] = wire::kDelimiter;
+    const std::size_t n = wire::encode_host_command(c, buf + 1, sizeof buf - 1);
+    board_->receive(buf, 1 + n);
+    board_->poll(now_us);
+  }
 }
 
 SimRig::~SimRig() {
@@ -103,7 +184,7 @@ void SimRig::on_frame(std::function<void(const wire::RigFrame&, FrameFate)> f) {
 SimRigStats SimRig::stats() const {
   std::lock_guard<std::mutex> lock(mutex_);
   SimRigStats s = stats_;
-  s.commands = device_.commands();
+  s.commands = commands_before_ + board_->app().commands_ok() + board_->app().commands_rejected();
   return s;
 }
 
@@ -115,33 +196,80 @@ void SimRig::flush_tx() {
   if (w > 0) tx_.erase(tx_.begin(), tx_.begin() + w);
 }
 
-// called with mutex_ held (from run)
-void SimRig::emit(const wire::DeviceMessage& m, TimeUs now_us) {
-  std::uint8_t buf[wire::kMaxDeviceFrameBytes];
-  const std::size_t n = wire::encode_device_message(m, buf, sizeof buf);
-  if (n == 0) return;
-  if (m.which_body != cathlab_rig_DeviceMessage_frame_tag) {
-    // a delimiter first: a host that just connected decodes the reply even if it missed
-    // every byte before (an idle delimiter costs one byte and is no error)
-    if (pty_) {
-      const std::uint8_t d = wire::kDelimiter;
-      queue_bytes(&d, 1);
-      queue_bytes(buf, n);
-    }
+// the board's tx ring (mutex_ held, called from inside the firmware): unplugged, the uart
+// sends into the void
+std::size_t SimRig::tx_free() const {
+  if (!pty_) return std::size_t{1} << 20;
+  return tx_.size() >= cfg_.tx_buffer_bytes ? 0 : cfg_.tx_buffer_bytes - tx_.size();
+}
+
+// every write of the firmware is one whole message (or the boot delimiter): decode it to know
+// what it is, then frames go through the fault injection and the rest to the line
+void SimRig::on_tx(const std::uint8_t* p, std::size_t n) {
+  const wire::DeviceMessage* msg = nullptr;
+  tx_decoder_.push(wire::kDelimiter);
+  for (std::size_t k = 0; k < n; ++k) {
+    if (tx_decoder_.push(p[k])) msg = &tx_decoder_.message();
+  }
+  if (msg != nullptr && msg->which_body == cathlab_rig_DeviceMessage_frame_tag) {
+    std::vector<std::uint8_t> buf(p, p + n);
+    frame_out(msg->body.frame, buf.data(), buf.size());
     return;
   }
+  if (!pty_) return;
+  if (msg != nullptr && msg->which_body == cathlab_rig_DeviceMessage_info_tag &&
+      cfg_.device.protocol_version != msg->body.info.protocol_version) {
+    // a device of another protocol version, as far as the host can tell
+    wire::DeviceMessage m = *msg;
+    m.body.info.protocol_version = cfg_.device.protocol_version;
+    std::uint8_t buf[1 + wire::kMaxDeviceFrameBytes];
+    buf[0] = wire::kDelimiter;
+    const std::size_t k = wire::encode_device_message(m, buf + 1, sizeof buf - 1);
+    queue_bytes(buf, 1 + k);
+    return;
+  }
+  queue_bytes(p, n);
+}
+
+void SimRig::report(const wire::RigFrame& f, FrameFate fate) {
   ++stats_.frames;
+  switch (fate) {
+    case FrameFate::kSent: ++stats_.sent; break;
+    case FrameFate::kDropped: ++stats_.dropped; break;
+    case FrameFate::kCorrupted: ++stats_.corrupted; break;
+    case FrameFate::kStalled: ++stats_.stalled; break;
+    case FrameFate::kUnplugged: ++stats_.unplugged; break;
+    case FrameFate::kTxOverflow: ++stats_.tx_overflow; break;
+    case FrameFate::kSampleOverrun: ++stats_.sample_overrun; break;
+  }
+  if (on_frame_) on_frame_(f, fate);
+}
+
+// seqs the firmware skipped without writing a frame: a full tx ring (it counts those) or ticks
+// its snapshot queue could not take
+void SimRig::report_skipped(std::uint32_t upto) {
+  if (!board_->app_running()) return;
+  const std::uint32_t tx_dropped = board_->app().status().count(fw::Fault::kTxDropped);
+  const bool overflow = tx_dropped != tx_dropped_seen_;
+  tx_dropped_seen_ = tx_dropped;
+  for (; static_cast<std::int32_t>(upto - expected_seq_) > 0; ++expected_seq_) {
+    wire::RigFrame f = cathlab_rig_RigFrame_init_zero;
+    f.seq = expected_seq_;
+    report(f, overflow ? FrameFate::kTxOverflow : FrameFate::kSampleOverrun);
+  }
+}
+
+void SimRig::frame_out(const wire::RigFrame& f, std::uint8_t* buf, std::size_t n) {
+  report_skipped(f.seq);
+  expected_seq_ = f.seq + 1;
   FrameFate fate = FrameFate::kSent;
   std::uniform_real_distribution<double> u(0.0, 1.0);
   if (!pty_) {
     fate = FrameFate::kUnplugged;
-  } else if (now_us < stall_until_us_) {
+  } else if (now_us_ < stall_until_us_) {
     fate = FrameFate::kStalled;
   } else if (faults_.drop_probability > 0.0 && u(rng_) < faults_.drop_probability) {
     fate = FrameFate::kDropped;
-  } else if (tx_.size() + n > cfg_.tx_buffer_bytes) {
-    fate = FrameFate::kTxOverflow;
-    device_.raise_status(cathlab_rig_StatusBit_STATUS_TX_DROPPED);
   } else {
     if (faults_.corrupt_probability > 0.0 && u(rng_) < faults_.corrupt_probability) {
       fate = FrameFate::kCorrupted;
@@ -162,28 +290,17 @@ void SimRig::emit(const wire::DeviceMessage& m, TimeUs now_us) {
     }
     queue_bytes(buf, n);
   }
-  switch (fate) {
-    case FrameFate::kSent: ++stats_.sent; break;
-    case FrameFate::kDropped: ++stats_.dropped; break;
-    case FrameFate::kCorrupted: ++stats_.corrupted; break;
-    case FrameFate::kStalled: ++stats_.stalled; break;
-    case FrameFate::kUnplugged: ++stats_.unplugged; break;
-    case FrameFate::kTxOverflow: ++stats_.tx_overflow; break;
-  }
-  if (on_frame_) on_frame_(m.body.frame, fate);
+  report(f, fate);
 }
 
 void SimRig::run() {
-  const std::int64_t t0 = steady_us();
-  TimeUs next_sample = 0;
+  const std::int64_t t0 = steady_us() - static_cast<std::int64_t>(now_us_);  // board time goes on from boot
   std::uint8_t rx[512];
-  std::uint8_t first_delim = wire::kDelimiter;
-  queue_bytes(&first_delim, 1);  // a sender emits one delimiter before its first frame
   while (running_.load()) {
     const TimeUs now = static_cast<TimeUs>(steady_us() - t0);
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      const EmitFn out = [this, now](const wire::DeviceMessage& m) { emit(m, now); };
+      now_us_ = now;
       // one-shot controls
       if (stall_request_ms_ > 0) {
         stall_until_us_ = now + static_cast<TimeUs>(stall_request_ms_) * 1000;
@@ -205,40 +322,44 @@ void SimRig::run() {
         unplugged_pty_.reset();
         if (!cfg_.symlink.empty()) update_symlink(cfg_.symlink, pty_->slave_path());
         current_path_ = pty_->slave_path();
-        queue_bytes(&first_delim, 1);
-        if (unplug_power_cycle_) device_.reset(now, out);
+        const std::uint8_t delim = wire::kDelimiter;
+        queue_bytes(&delim, 1);  // a sender emits one delimiter before its first frame
+        if (unplug_power_cycle_) boot(now);
         unplugged_.store(false);
       }
       if (reset_request_) {
         reset_request_ = false;
-        device_.reset(now, out);
+        boot(now);
       }
       if (garbage_request_ > 0 && pty_) {
         for (std::size_t k = 0; k < garbage_request_; ++k) tx_.push_back(static_cast<std::uint8_t>(rng_()));
         stats_.garbage_bytes += garbage_request_;
         garbage_request_ = 0;
       }
-      // host commands
+      // host commands into the board's rx ring, handled by the next main-loop pass
       if (pty_) {
         for (;;) {
           const ssize_t r = ::read(pty_->master_fd(), rx, sizeof rx);
           if (r <= 0) break;
-          device_.feed(rx, static_cast<std::size_t>(r), now, out);
+          board_->receive(rx, static_cast<std::size_t>(r));
         }
       }
-      // sample ticks that are due
+      board_->poll(now);
+      // the sampling ticks that are due, each at its own time; the main loop runs after each
+      // of the first kBurst (beyond that the firmware's queue takes the slack, then overflows)
       int ticks = 0;
-      while (now >= next_sample && ticks < 8) {
+      while (now >= board_->next_tick_us()) {
+        const TimeUs t = board_->next_tick_us();
         MotionSample ms = last_motion_;
         // a source starts with the first stream, so a script or recording plays from its start
-        if (motion_ && (motion_started_ || device_.streaming())) {
+        if (motion_ && (motion_started_ || board_->app().streaming())) {
           if (!motion_started_) {
             motion_started_ = true;
-            motion_t0_us_ = next_sample;
+            motion_t0_us_ = t;
             motion_->at(0, last_motion_);
             ms = last_motion_;
           }
-          motion_->at(next_sample - motion_t0_us_, ms);
+          motion_->at(t - motion_t0_us_, ms);
         }
         std::int64_t di = ms.insertion_counts - last_motion_.insertion_counts;
         std::int64_t dt = ms.twist_counts - last_motion_.twist_counts;
@@ -252,20 +373,16 @@ void SimRig::run() {
           di += si;
           dt += st;
         }
-        device_.move(di, dt);
-        device_.set_inputs(inputs_ | (motion_ ? ms.inputs : 0u));
-        device_.sample(next_sample, out);
-        next_sample += device_.period_us();
-        ++ticks;
+        board_->move(di, dt);
+        board_->set_inputs(inputs_ | (motion_ ? ms.inputs : 0u));
+        board_->tick();
+        if (++ticks <= kBurst) board_->poll(t);
       }
-      if (now >= next_sample) {
-        // fell behind by more than a burst: skip ahead and say so, as the firmware does
-        device_.raise_status(cathlab_rig_StatusBit_STATUS_SAMPLE_OVERRUN);
-        next_sample = now + device_.period_us();
-      }
+      if (ticks > kBurst) board_->poll(now);
+      report_skipped(board_->app().seq());
       flush_tx();
     }
-    const std::int64_t wake = t0 + static_cast<std::int64_t>(std::min<TimeUs>(next_sample, now + 1000));
+    const std::int64_t wake = t0 + static_cast<std::int64_t>(std::min<TimeUs>(board_->next_tick_us(), now + 1000));
     const std::int64_t sleep_us = wake - steady_us();
     if (sleep_us > 0) std::this_thread::sleep_for(std::chrono::microseconds(sleep_us));
   }

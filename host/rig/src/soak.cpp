@@ -12,7 +12,7 @@
 
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/pty.hpp"
-#include "cathlab/rig/sim_device.hpp"
+#include "cathlab/rig/sim_rig.hpp"
 
 namespace cathlab::rig {
 namespace {
@@ -87,18 +87,15 @@ SoakResult run_soak(const SoakConfig& cfg) {
 
   // the sender: handshake through the device core, then the flood
   std::thread sender([&] {
-    SimDevice dev;
-    std::vector<std::uint8_t> out;
-    const EmitFn emit = [&out](const wire::DeviceMessage& m) {
-      std::uint8_t b[wire::kMaxDeviceFrameBytes];
-      const std::size_t n = wire::encode_device_message(m, b, sizeof b);
-      out.insert(out.end(), b, b + n);
-    };
+    SimFirmware dev;  // the firmware answers the handshake (its boot output first)
+    std::vector<std::uint8_t> out = dev.feed(nullptr, 0, 0);
     std::uint8_t rx[256];
-    out.push_back(wire::kDelimiter);
     while (run.load() && !dev.streaming()) {
       const ssize_t r = ::read(pty.master_fd(), rx, sizeof rx);
-      if (r > 0) dev.feed(rx, static_cast<std::size_t>(r), 0, emit);
+      if (r > 0) {
+        const auto reply = dev.feed(rx, static_cast<std::size_t>(r), 0);
+        out.insert(out.end(), reply.begin(), reply.end());
+      }
       sender_commands.store(dev.commands());
       if (!out.empty()) {
         write_all(pty.master_fd(), out.data(), out.size(), run);
@@ -140,7 +137,8 @@ SoakResult run_soak(const SoakConfig& cfg) {
         batch.clear();
         // keep answering the host (a re-handshake after a stall must still find a device)
         for (ssize_t r = 0; (r = ::read(pty.master_fd(), rx, sizeof rx)) > 0;) {
-          dev.feed(rx, static_cast<std::size_t>(r), 0, emit);
+          const auto reply = dev.feed(rx, static_cast<std::size_t>(r), 0);
+          out.insert(out.end(), reply.begin(), reply.end());
         }
         batch.insert(batch.end(), out.begin(), out.end());
         out.clear();

@@ -20,7 +20,7 @@
 
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/pty.hpp"
-#include "cathlab/rig/sim_device.hpp"
+#include "cathlab/rig/sim_rig.hpp"
 
 namespace {
 
@@ -29,17 +29,15 @@ using namespace cathlab::rig;
 
 // answers the handshake on the master side until the host starts the stream
 void serve_handshake(const Pty& pty) {
-  SimDevice dev;
-  std::vector<std::uint8_t> out{wire::kDelimiter};
-  const EmitFn emit = [&out](const wire::DeviceMessage& m) {
-    std::uint8_t b[wire::kMaxDeviceFrameBytes];
-    const std::size_t n = wire::encode_device_message(m, b, sizeof b);
-    out.insert(out.end(), b, b + n);
-  };
+  SimFirmware dev;  // the firmware answers (its boot output first)
+  std::vector<std::uint8_t> out = dev.feed(nullptr, 0, 0);
   std::uint8_t rx[256];
   while (!dev.streaming()) {
     const ssize_t r = ::read(pty.master_fd(), rx, sizeof rx);
-    if (r > 0) dev.feed(rx, static_cast<std::size_t>(r), 0, emit);
+    if (r > 0) {
+      const auto reply = dev.feed(rx, static_cast<std::size_t>(r), 0);
+      out.insert(out.end(), reply.begin(), reply.end());
+    }
     if (!out.empty()) {
       if (::write(pty.master_fd(), out.data(), out.size()) > 0) out.clear();
     }

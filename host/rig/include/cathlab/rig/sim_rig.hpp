@@ -1,5 +1,7 @@
-// sim_rig — the simulated rig as a process-level device: a SimDevice on a pty, driven by a
-// clock, a motion source and keyboard-style steps, with fault injection.
+// sim_rig — the simulated rig as a process-level device: the firmware's own App on a simulated
+// board (cathlab_fw_sim, firmware/boards/host_sim) on a pty, driven by a clock, a motion source
+// and keyboard-style steps, with fault injection. There is one device core: what the box does
+// on the wire (commands, seq, status, index, debounce, rates, DeviceInfo) is the firmware's code.
 //
 // Faults act on RigFrames as they leave the device (the wire-level failures of a real link):
 //   drop    — the frame is not sent (seq advances: the host sees a gap);
@@ -8,8 +10,11 @@
 //   unplug  — the pty is closed (the host's reads hang up) and a new one appears after a delay,
 //             optionally with a power cycle (counters and seq restart);
 //   garbage — random bytes on the line.
-// Output goes through a bounded tx buffer; when the host does not read, whole frames are
-// dropped and STATUS_TX_DROPPED is raised, as the firmware's tx ring does.
+// Output goes through a bounded tx buffer, which is the board's tx ring: when the host does not
+// read, the firmware drops whole frames and raises STATUS_TX_DROPPED itself. Ticks are fired at
+// their times whatever the main loop does (they are an interrupt); if the rig thread falls more
+// than a burst behind, the snapshot queue overflows and the firmware reports the lost ticks
+// (STATUS_SAMPLE_OVERRUN, seq gap), as it would on the MCU.
 #pragma once
 
 #include <atomic>
@@ -24,9 +29,52 @@
 
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/pty.hpp"
-#include "cathlab/rig/sim_device.hpp"
+#include "cathlab/units.hpp"
+#include "cathlab/wire/codec.hpp"
+#include "cathlab/wire/protocol_version.hpp"
+
+namespace cathlab::fw::sim {
+class SimBoard;
+}
 
 namespace cathlab::rig {
+
+// the simulated box (what its firmware reports is the firmware's; these are the board's facts)
+struct SimDeviceConfig {
+  // DeviceInfo.protocol_version as the host sees it: another value rewrites the DeviceInfo
+  // messages on the wire (a device of another protocol, for the host's version check)
+  std::uint32_t protocol_version{wire::kProtocolVersion};
+  std::string board_id{"cathlab-sim"};
+  std::uint32_t insertion_counts_per_rev{4096};
+  std::uint32_t twist_counts_per_rev{4096};
+  // rate at power-on: the firmware boots at 1 kHz; another rate is set as if a host had sent
+  // set_rate before connecting (the firmware's range, 100..4000 Hz)
+  std::uint32_t rate_hz{1000};
+  std::uint32_t device_uid{0x5100cafe};
+  // a bench board: the encoders follow HostCommand.bench_motion (the qemu board's source), not
+  // the motion source and steps
+  bool bench_encoder{false};
+};
+// throws std::invalid_argument naming the field
+void validate(const SimDeviceConfig& c);
+
+// the simulated box's firmware with no clock, pty or faults: host bytes in, device bytes out
+// (for tools that drive the wire themselves, e.g. the soak answering the handshake)
+class SimFirmware {
+ public:
+  explicit SimFirmware(const SimDeviceConfig& cfg = {});  // powers on (boot output pending)
+  ~SimFirmware();
+  SimFirmware(const SimFirmware&) = delete;
+  SimFirmware& operator=(const SimFirmware&) = delete;
+  // host bytes in, one main-loop pass at now_us; returns everything written since the last call
+  std::vector<std::uint8_t> feed(const std::uint8_t* data, std::size_t n, TimeUs now_us);
+  bool streaming() const;
+  std::uint64_t commands() const;
+
+ private:
+  std::unique_ptr<fw::sim::SimBoard> board_;
+  std::vector<std::uint8_t> out_;
+};
 
 struct FaultConfig {
   double drop_probability{0.0};
@@ -34,7 +82,9 @@ struct FaultConfig {
   std::uint64_t seed{1};
 };
 
-enum class FrameFate : std::uint8_t { kSent, kDropped, kCorrupted, kStalled, kUnplugged, kTxOverflow };
+// kTxOverflow and kSampleOverrun are frames the firmware itself did not send (a seq it skipped:
+// tx ring full, or a tick the main loop could not take); on_frame then carries only the seq
+enum class FrameFate : std::uint8_t { kSent, kDropped, kCorrupted, kStalled, kUnplugged, kTxOverflow, kSampleOverrun };
 
 struct SimRigConfig {
   SimDeviceConfig device;
@@ -51,6 +101,7 @@ struct SimRigStats {
   std::uint64_t stalled{0};
   std::uint64_t unplugged{0};
   std::uint64_t tx_overflow{0};
+  std::uint64_t sample_overrun{0};
   std::uint64_t garbage_bytes{0};
   std::uint64_t commands{0};
   std::uint64_t unplugs{0};
@@ -89,13 +140,23 @@ class SimRig {
 
  private:
   void run();
-  void emit(const wire::DeviceMessage& m, TimeUs now_us);
+  void boot(TimeUs now_us);
+  std::size_t tx_free() const;
+  void on_tx(const std::uint8_t* p, std::size_t n);
+  void frame_out(const wire::RigFrame& f, std::uint8_t* buf, std::size_t n);
+  void report_skipped(std::uint32_t upto);
+  void report(const wire::RigFrame& f, FrameFate fate);
   void flush_tx();
   void queue_bytes(const std::uint8_t* p, std::size_t n);
   void open_pty();
 
   SimRigConfig cfg_;
-  SimDevice device_;
+  std::unique_ptr<fw::sim::SimBoard> board_;  // the firmware (rig thread, under mutex_)
+  wire::DeviceMessageDecoder tx_decoder_;      // what the firmware wrote, per write
+  TimeUs now_us_{0};
+  std::uint32_t expected_seq_{0};              // next seq the firmware has not yet accounted for
+  std::uint32_t tx_dropped_seen_{0};
+  std::uint64_t commands_before_{0};           // commands of earlier power cycles
   std::unique_ptr<Pty> pty_;
   std::unique_ptr<Pty> unplugged_pty_;  // hung up, kept until the replug so its number is not reused
   std::thread thread_;
