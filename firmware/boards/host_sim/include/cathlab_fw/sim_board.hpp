@@ -65,6 +65,7 @@ class SimBoard {
 
   std::uint64_t next_tick_us() const { return last_tick_us_ + period_running_; }
   std::uint32_t period_us() const { return period_running_; }
+  bool app_running() const { return app_ != nullptr; }  // after the first power_on
   const App& app() const { return *app_; }
   const SimBoardConfig& config() const { return cfg_; }
 
