@@ -6,12 +6,17 @@ cathlab_test(firmware_tests
   LIBS cathlab_fw_logic nlohmann_json::nlohmann_json LABELS firmware)
 cathlab_warnings(firmware_tests)
 
+# the App on the host_sim board (what the simulated rig runs); its own executable, since
+# cathlab_fw_sim and fake_board.cpp both implement board.h
+cathlab_test(firmware_sim_tests sim_board_test.cpp LIBS cathlab_fw_sim LABELS firmware)
+
 # end-to-end bench test: the qemu image through a pty (needs the cross-built image and qemu)
 find_program(CATHLAB_QEMU_SYSTEM_ARM qemu-system-arm)
 if(TARGET cathlab_firmware AND CATHLAB_QEMU_SYSTEM_ARM)
   # one ctest entry (not discovered per case) so that it can carry its own timeout
-  add_executable(firmware_bench_tests qemu_bench_test.cpp pty_link.cpp)
-  target_link_libraries(firmware_bench_tests PRIVATE cathlab_shared GTest::gtest GTest::gtest_main)
+  add_executable(firmware_bench_tests qemu_bench_test.cpp)
+  # the host's real serial code: PosixPort + rig::Link, as the app talks to the box
+  target_link_libraries(firmware_bench_tests PRIVATE cathlab_rig cathlab_shared GTest::gtest GTest::gtest_main)
   set_target_properties(firmware_bench_tests PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   cathlab_warnings(firmware_bench_tests)
   target_compile_definitions(firmware_bench_tests PRIVATE

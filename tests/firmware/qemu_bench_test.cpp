@@ -1,6 +1,8 @@
 // qemu_bench_test — end to end on the bench target: boot the netduino2 image in qemu, talk to it
-// through the pty of its USART with the host's serial code (pty_link) and the shared codec,
-// drive a motion trajectory with bench_motion, and check every frame that comes back:
+// through the pty of its USART with the host's real serial code — cathlab_rig's PosixPort under
+// rig::Link (handshake, deframing/decoding, seq tracking, stall and reconnect logic), the path
+// the app uses with the box — drive a motion trajectory with bench_motion, and check every frame
+// that comes back:
 //   - seq has no gap from the first frame to the last,
 //   - counts (both axes) equal the injected trajectory exactly, through many 16-bit wraps both ways,
 //   - index pulses and latched index counts match the trajectory's crossings of counts_per_rev,
@@ -20,6 +22,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fcntl.h>
@@ -28,9 +31,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "cathlab/rig/link.hpp"
+#include "cathlab/rig/port.hpp"
 #include "cathlab/wire/codec.hpp"
 #include "cathlab/wire/sequence.hpp"
-#include "pty_link.hpp"
 
 extern char** environ;
 
@@ -117,6 +121,9 @@ class Qemu {
 };
 
 // ---- host side of the protocol ----
+using cathlab::rig::Link;
+using cathlab::rig::RigSample;
+
 std::vector<std::uint8_t> framed(const cathlab_rig_HostCommand& c) {
   std::uint8_t buf[cathlab::wire::kMaxHostFrameBytes];
   const auto n = cathlab::wire::encode_host_command(c, buf, sizeof buf);
@@ -187,40 +194,36 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   Qemu qemu;
   std::string pty, err;
   ASSERT_TRUE(qemu.start(CATHLAB_QEMU_IMAGE, pty, err)) << err;
-  bench::PtyLink link;
-  ASSERT_TRUE(link.open(pty)) << link.error();
 
-  cathlab::wire::DeviceMessageDecoder decoder;
-  std::vector<cathlab_rig_RigFrame> frames;
-  std::vector<cathlab_rig_DeviceInfo> infos;
-  std::vector<std::uint8_t> rx(1 << 16);
-  auto pump = [&](int timeout_ms) {
-    const long n = link.read_some(rx.data(), rx.size(), timeout_ms);
-    if (n <= 0) return;
-    decoder.feed(rx.data(), static_cast<std::size_t>(n), [&](const cathlab_rig_DeviceMessage& m) {
-      if (m.which_body == cathlab_rig_DeviceMessage_frame_tag) frames.push_back(m.body.frame);
-      if (m.which_body == cathlab_rig_DeviceMessage_info_tag) infos.push_back(m.body.info);
-    });
-  };
-  auto send = [&](const std::vector<std::uint8_t>& b) { ASSERT_TRUE(link.write_all(b.data(), b.size())) << link.error(); };
-
-  // 1. connect: qemu forwards the pty only once it notices the open, so ask until it answers
-  const std::uint8_t delim = 0;
-  const auto connect_deadline = Clock::now() + std::chrono::seconds(10);
-  while (infos.empty() && Clock::now() < connect_deadline) {
-    link.write_all(&delim, 1);
-    send(framed(cmd(cathlab_rig_HostCommand_request_info_tag)));
-    pump(200);
+  // 1. connect with the rig link: it opens the pty with PosixPort, sends 0x00 + request_info
+  // until a DeviceInfo arrives (qemu forwards the pty only once it notices the open), checks the
+  // protocol version and starts the stream at the device's own rate. The stall limits are the
+  // link's defaults; reconnecting would flush bytes in flight (a seq gap here), so only a stall
+  // far longer than the test may reopen the port.
+  cathlab::rig::LinkConfig lc;
+  lc.open = [pty] { return std::make_unique<cathlab::rig::PosixPort>(pty); };
+  lc.rate_hz = 0;
+  lc.handshake_timeout_ms = 200;
+  lc.handshake_attempts = 50;
+  lc.stall_reconnect_ms = 120000;
+  lc.queue_capacity = 1u << 16;
+  Link link(lc);
+  link.start();
+  while (!link.stats().have_info && Clock::now() - t_begin < std::chrono::seconds(10)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_EQ(qemu.exited(), -1) << "qemu ended during connect";
   }
-  ASSERT_FALSE(infos.empty()) << "no DeviceInfo from the bench image";
-  const auto info = infos.back();
+  const cathlab::rig::LinkStats st0 = link.stats();
+  ASSERT_TRUE(st0.have_info) << "no DeviceInfo from the bench image: " << st0.last_error;
+  const auto info = st0.info;
   EXPECT_STREQ(info.board_id, "qemu-netduino2");
   EXPECT_EQ(info.protocol_version, 1u);
   EXPECT_EQ(info.max_rate_hz, 4000u);
   const std::uint32_t cpr[2] = {info.insertion_counts_per_rev, info.twist_counts_per_rev};
   ASSERT_GT(cpr[0], 0u);
   const auto t_connected = Clock::now();
+  // a second writer on the line, for the garbage (the link owns the reading side)
+  cathlab::rig::PosixPort noise(pty);
 
   // 2. the trajectory: 15 segments (the bench FIFO holds 16), ~14 800 ticks, speeds up to
   // 12 000 counts/tick (below the 2^14 plausibility limit of the 16-bit bench counter), so the
@@ -238,75 +241,90 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   const Expected exp = expand(segs, cpr);
   const std::size_t ticks = exp.inputs.size();
 
-  // 0x00, clear_status, zero, 1 kHz, the trajectory, start: in order, motion begins with the
-  // first streamed tick. Bytes the host wrote while qemu was still starting reach a USART that is
-  // not enabled yet and are dropped (qemu's model does that, like a real UART before init), which
-  // can leave the device's deframer waiting for its first delimiter: the burst opens with one (an
-  // idle delimiter is not an error) so that clear_status is not swallowed by that resync, and
-  // clear_status then removes the COMMAND_REJECTED the partial frame correctly raised.
+  // clear_status, zero, 1 kHz, the trajectory, through the link (in order, behind its
+  // start_stream). Bytes the host wrote while qemu was still starting reach a USART that is not
+  // enabled yet and are dropped (qemu's model does that, like a real UART before init), so early
+  // frames may correctly carry COMMAND_REJECTED; clear_status removes it before the first
+  // segment is queued. The bench source moves only while streaming and the stream is already
+  // running, so the trajectory starts at the first frame whose counts move: frame m0 + j shows
+  // the trajectory after j + 1 ticks, and every frame before m0 shows it standing at 0.
+  link.send(cmd(cathlab_rig_HostCommand_clear_status_tag));
   {
-    std::vector<std::uint8_t> burst = {0};
-    auto add = [&](const cathlab_rig_HostCommand& c) { auto f = framed(c); burst.insert(burst.end(), f.begin(), f.end()); };
-    add(cmd(cathlab_rig_HostCommand_clear_status_tag));
     auto z = cmd(cathlab_rig_HostCommand_zero_tag);
     z.body.zero.axis = cathlab_rig_Axis_AXIS_BOTH;
-    add(z);
-    add(rate(1000));
-    for (const auto& s : segs) {
-      auto b = cmd(cathlab_rig_HostCommand_bench_motion_tag);
-      b.body.bench_motion = {s.ins, s.tw, s.samples, s.inputs};
-      add(b);
-    }
-    add(cmd(cathlab_rig_HostCommand_start_stream_tag));
-    send(burst);
+    link.send(z);
   }
+  link.send(rate(1000));
+  for (const auto& sg : segs) link.bench_motion(sg.ins, sg.tw, sg.samples, sg.inputs);
 
-  // 3. stream: 1 kHz for 400 frames, 4 kHz, garbage at 1500, clear_status at 3000, 100 Hz for the
-  // last 200 frames
+  // 3. stream: 1 kHz for 400 frames of the trajectory, 4 kHz, garbage at 1500, clear_status at
+  // 3000, 100 Hz for the last 200 frames
   const std::size_t kTo4k = 400, kGarbage = 1500, kClear = 3000, kTo100 = ticks - 200;
   bool sent_4k = false, sent_garbage = false, sent_clear = false, sent_100 = false;
-  std::size_t garbage_at = 0, clear_at = 0;
+  std::size_t garbage_at = 0, clear_at = 0;  // frame index (of all frames) when sent
   Clock::time_point t4k_first{}, t4k_last{};
   std::size_t n4k = 0;
   const auto deadline = t_connected + std::chrono::seconds(25);
   std::mt19937 rng(9);
+  std::vector<RigSample> frames;
+  std::size_t m0 = 0;  // first frame of the trajectory (0 until found)
+  bool have_m0 = false;
+  auto traj_frames = [&] { return have_m0 ? frames.size() - m0 : 0; };
   // the rate change to 100 Hz lands after however many frames were in flight in the pty, so
   // the stream is read until 30 frames at 100 Hz arrived (past the trajectory the counts hold)
   std::size_t n100 = 0;
-  while ((frames.size() < ticks || n100 < 30) && Clock::now() < deadline) {
-    const std::size_t before = frames.size();
-    pump(100);
-    const auto now = Clock::now();
-    for (std::size_t i = before; i < frames.size(); ++i) {
-      if (frames[i].sample_period_us == 250) {
-        if (n4k == 0) t4k_first = now;
-        t4k_last = now;
+  while ((traj_frames() < ticks || n100 < 30) && Clock::now() < deadline) {
+    RigSample smp;
+    bool any = false;
+    while (link.pop(smp)) {
+      any = true;
+      frames.push_back(smp);
+      if (!have_m0 && (smp.insertion.raw != 0 || smp.twist.raw != 0)) {
+        have_m0 = true;
+        m0 = frames.size() - 1;
+      }
+      if (smp.sample_period_us == 250) {
+        if (n4k == 0) t4k_first = Clock::now();
+        t4k_last = Clock::now();
         ++n4k;
       }
-      if (frames[i].sample_period_us == 10000) ++n100;
+      if (smp.sample_period_us == 10000) ++n100;
     }
+    if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     ASSERT_EQ(qemu.exited(), -1) << "qemu ended mid-stream (fault -> semihosting exit)";
-    if (!sent_4k && frames.size() >= kTo4k) { send(framed(rate(4000))); sent_4k = true; }
-    if (!sent_garbage && frames.size() >= kGarbage) {
+    if (!have_m0) {
+      ASSERT_LT(frames.size(), 3000u) << "the trajectory never started";
+    }
+    const std::size_t tf = traj_frames();
+    if (!sent_4k && tf >= kTo4k) { link.send(rate(4000)); sent_4k = true; }
+    if (!sent_garbage && tf >= kGarbage) {
       std::vector<std::uint8_t> junk;
       for (int i = 0; i < 200; ++i) junk.push_back(static_cast<std::uint8_t>(rng()));
       junk.push_back(0);
       auto f = framed(rate(100));
       junk.insert(junk.end(), f.begin(), f.begin() + static_cast<long>(f.size() / 2));  // truncated set_rate
       junk.push_back(0);
-      send(junk);
+      ASSERT_EQ(noise.write(junk.data(), junk.size(), 1000).status, cathlab::rig::IoStatus::kOk) << noise.last_error();
       garbage_at = frames.size();
       sent_garbage = true;
     }
-    if (!sent_clear && frames.size() >= kClear) { send(framed(cmd(cathlab_rig_HostCommand_clear_status_tag))); clear_at = frames.size(); sent_clear = true; }
-    if (!sent_100 && frames.size() >= kTo100) { send(framed(rate(100))); sent_100 = true; }
+    if (!sent_clear && tf >= kClear) { link.send(cmd(cathlab_rig_HostCommand_clear_status_tag)); clear_at = frames.size(); sent_clear = true; }
+    if (!sent_100 && tf >= kTo100) { link.send(rate(100)); sent_100 = true; }
   }
-  send(framed(cmd(cathlab_rig_HostCommand_stop_stream_tag)));
+  const cathlab::rig::LinkStats st = link.stats();
+  link.stop();  // sends stop_stream
   ASSERT_EQ(qemu.exited(), -1) << "qemu ended";
   qemu.stop();
   const double stream_s = std::chrono::duration<double>(Clock::now() - t_connected).count();
-  ASSERT_GE(frames.size(), ticks) << "stream too slow: " << frames.size() << " of " << ticks << " frames in 25 s";
+  ASSERT_GE(traj_frames(), ticks) << "stream too slow: " << traj_frames() << " of " << ticks << " frames in 25 s";
   ASSERT_GE(n100, 30u) << "the 100 Hz phase did not arrive in 25 s";
+  // the link saw what the device sent: no loss, no bad frame after the join, one connection
+  EXPECT_EQ(st.lost, 0u);
+  EXPECT_EQ(st.gaps, 0u);
+  EXPECT_EQ(st.errors(), 0u);
+  EXPECT_EQ(st.connects, 1u);
+  EXPECT_EQ(st.restarts, 0u);
+  EXPECT_EQ(st.queue_overflows, 0u);
 
   // 4. every frame
   cathlab::wire::SeqTracker seq;
@@ -317,21 +335,37 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   long long max_dev_us = 0;  // largest |dt - period| seen
   for (std::size_t n = 0; n < frames.size(); ++n) {
     const auto& f = frames[n];
-    const std::size_t k = n < ticks ? n : ticks - 1;  // past the end the trajectory holds still
-    const bool in_traj = n < ticks;
+    EXPECT_EQ(f.lost_before, 0u) << n;
+    EXPECT_EQ(f.epoch, frames.front().epoch) << n;
     const auto ev = seq.on_frame(f.seq);
     ASSERT_TRUE(ev == cathlab::wire::SeqEvent::kFirst || ev == cathlab::wire::SeqEvent::kInOrder)
         << "seq gap/jump at frame " << n << ": seq " << f.seq;
-    // counts: frame n shows the trajectory after tick n
-    if (f.insertion_counts != static_cast<std::int32_t>(exp.pos[0][k]) ||
-        f.twist_counts != static_cast<std::int32_t>(exp.pos[1][k])) {
+    if (n < m0) {
+      // before the trajectory: standing at the origin, no index, no pedals, the boot rate
+      if (f.insertion.raw != 0 || f.twist.raw != 0 || f.insertion_index.raw != 0 || f.twist_index.raw != 0 ||
+          (f.inputs & 0xFu) != 0 || f.sample_period_us != 1000) {
+        if (bad_counts++ < 5) ADD_FAILURE() << "frame " << n << " before the trajectory moved";
+      }
+      if (n > 0) {
+        const std::int64_t dt = static_cast<std::int64_t>(f.t_us - frames[n - 1].t_us);
+        if (std::llabs(dt - 1000) > 10 && bad_time++ < 5) ADD_FAILURE() << "frame " << n << ": dt " << dt;
+      }
+      period_prev = f.sample_period_us;
+      continue;
+    }
+    const std::size_t j = n - m0;                     // trajectory frame
+    const std::size_t k = j < ticks ? j : ticks - 1;  // past the end the trajectory holds still
+    const bool in_traj = j < ticks;
+    // counts: trajectory frame j shows the trajectory after tick j (j + 1 ticks)
+    if (f.insertion.raw != static_cast<std::int32_t>(exp.pos[0][k]) ||
+        f.twist.raw != static_cast<std::int32_t>(exp.pos[1][k])) {
       if (bad_counts++ < 5)
-        ADD_FAILURE() << "frame " << n << ": counts " << f.insertion_counts << "/" << f.twist_counts << ", injected "
+        ADD_FAILURE() << "frame " << n << ": counts " << f.insertion.raw << "/" << f.twist.raw << ", injected "
                       << exp.pos[0][k] << "/" << exp.pos[1][k];
     }
     // index: latched counts, and the event bit exactly on the crossing tick
     for (int a = 0; a < 2; ++a) {
-      const std::int32_t got_idx = a == 0 ? f.insertion_index_counts : f.twist_index_counts;
+      const std::int32_t got_idx = a == 0 ? f.insertion_index.raw : f.twist_index.raw;
       const std::uint32_t bit = a == 0 ? cathlab_rig_InputBit_INPUT_INSERTION_INDEX : cathlab_rig_InputBit_INPUT_TWIST_INDEX;
       if (got_idx != static_cast<std::int32_t>(exp.index[a][k]) || ((f.inputs & bit) != 0) != (in_traj && exp.index_event[a][k])) {
         if (bad_index++ < 5) ADD_FAILURE() << "frame " << n << " axis " << a << ": index " << got_idx << " expected " << exp.index[a][k];
@@ -340,10 +374,10 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
     // pedals: the debounce window is at most 20 ticks (5 ms at 4 kHz); past it the level must
     // show, and a change never shows on its own first tick (>= 2 samples)
     const std::uint32_t pedals = f.inputs & (cathlab_rig_InputBit_INPUT_PEDAL_FLUORO | cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST);
-    bool stable20 = n >= 20;
-    for (std::size_t j = k >= 20 ? k - 20 : 0; j <= k && stable20; ++j) stable20 = exp.inputs[j] == exp.inputs[k];
+    bool stable20 = j >= 20;
+    for (std::size_t i = k >= 20 ? k - 20 : 0; i <= k && stable20; ++i) stable20 = exp.inputs[i] == exp.inputs[k];
     const std::uint32_t pedals_before = n > 0 ? (frames[n - 1].inputs & 3u) : 0u;
-    const bool first_tick_of_change = n > 0 && in_traj && exp.inputs[k] != exp.inputs[k - 1];
+    const bool first_tick_of_change = j > 0 && in_traj && exp.inputs[k] != exp.inputs[k - 1];
     const bool too_early = first_tick_of_change && pedals == exp.inputs[k] && pedals_before != exp.inputs[k];
     if ((stable20 && pedals != exp.inputs[k]) || too_early) {
       if (bad_inputs++ < 5) ADD_FAILURE() << "frame " << n << ": pedals " << pedals << " expected " << exp.inputs[k];
@@ -360,15 +394,16 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
     // periods only ever take the requested values
     EXPECT_TRUE(f.sample_period_us == 1000 || f.sample_period_us == 250 || f.sample_period_us == 10000) << n;
     if (period_prev != 0 && f.sample_period_us != period_prev) {
-      const bool ok = (period_prev == 1000 && f.sample_period_us == 250 && n >= kTo4k) ||
-                      (period_prev == 250 && f.sample_period_us == 10000 && n >= kTo100);
+      const bool ok = (period_prev == 1000 && f.sample_period_us == 250 && j >= kTo4k) ||
+                      (period_prev == 250 && f.sample_period_us == 10000 && j >= kTo100);
       EXPECT_TRUE(ok) << "unexpected period change at frame " << n;
     }
     period_prev = f.sample_period_us;
-    // status: clean until the garbage, COMMAND_REJECTED (only) until clear_status, clean after
+    // status: clean from the trajectory's start until the garbage, COMMAND_REJECTED (only) until
+    // clear_status, clean after
     const std::uint32_t rejected = cathlab_rig_StatusBit_STATUS_COMMAND_REJECTED;
     if (n < garbage_at) {
-      EXPECT_EQ(f.status, 0u) << n;
+      EXPECT_EQ(f.status, 0u) << n;  // (from m0 on: clear_status went before the first segment)
     }
     if (f.status == rejected) saw_rejected = true;
     EXPECT_TRUE(f.status == 0u || f.status == rejected) << "frame " << n << " status " << f.status;
@@ -389,8 +424,8 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
 
   const double fps = n4k > 1 ? static_cast<double>(n4k - 1) / std::chrono::duration<double>(t4k_last - t4k_first).count() : 0.0;
   const double total_s = std::chrono::duration<double>(Clock::now() - t_begin).count();
-  std::printf("qemu bench: %zu frames checked (trajectory %zu ticks); 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
+  std::printf("qemu bench (rig::Link over PosixPort): %zu frames checked (%zu before the trajectory, trajectory %zu ticks); 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
               "max |dt - period| %lld us; stream %.2f s, whole test %.2f s\n",
-              frames.size(), ticks, n4k, fps, max_dev_us, stream_s, total_s);
+              frames.size(), m0, ticks, n4k, fps, max_dev_us, stream_s, total_s);
   RecordProperty("frames_per_s_4khz", static_cast<int>(fps));
 }

@@ -347,6 +347,8 @@ void Link::on_message(BytePort& port, Connection& c, const wire::DeviceMessage& 
       s.inputs = f.inputs;
       s.status = f.status;
       s.sample_period_us = f.sample_period_us;
+      s.insertion_index = Counts(f.insertion_index_counts);
+      s.twist_index = Counts(f.twist_index_counts);
       s.epoch = epoch_;
       if (!queue_.push(s)) ++acc_.queue_overflows;
       return;

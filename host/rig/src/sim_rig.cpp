@@ -17,7 +17,7 @@ std::int64_t steady_us() {
       .count();
 }
 
-constexpr int kBurst = 8;  // ticks per loop pass the main loop keeps up with
+constexpr int kBurst = 8;  // ticks between uart drains while catching up
 
 }  // namespace
 
@@ -345,8 +345,10 @@ void SimRig::run() {
         }
       }
       board_->poll(now);
-      // the sampling ticks that are due, each at its own time; the main loop runs after each
-      // of the first kBurst (beyond that the firmware's queue takes the slack, then overflows)
+      // the sampling ticks that are due, each at its own time, each followed by a main-loop
+      // pass: when this thread was descheduled the whole simulated MCU paused (interrupt and
+      // main loop alike), so it catches up without a sample overrun the MCU would not have;
+      // the uart drains every kBurst ticks, and a host that does not read fills the tx ring
       int ticks = 0;
       while (now >= board_->next_tick_us()) {
         const TimeUs t = board_->next_tick_us();
@@ -376,9 +378,9 @@ void SimRig::run() {
         board_->move(di, dt);
         board_->set_inputs(inputs_ | (motion_ ? ms.inputs : 0u));
         board_->tick();
-        if (++ticks <= kBurst) board_->poll(t);
+        board_->poll(t);
+        if (++ticks % kBurst == 0) flush_tx();
       }
-      if (ticks > kBurst) board_->poll(now);
       report_skipped(board_->app().seq());
       flush_tx();
     }

@@ -48,6 +48,8 @@ struct RigSample {
   std::uint32_t sample_period_us{0};
   std::uint32_t epoch{0};        // connection number; changes at every (re)connect / device restart
   std::uint32_t lost_before{0};  // frames lost (seq gap) right before this one
+  Counts insertion_index{};      // counts latched at the last index pulse (INPUT_*_INDEX: new)
+  Counts twist_index{};          // (not in recordings: diagnostics and the bench test)
 };
 
 struct LinkConfig {

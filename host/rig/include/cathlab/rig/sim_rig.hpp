@@ -11,10 +11,10 @@
 //             optionally with a power cycle (counters and seq restart);
 //   garbage — random bytes on the line.
 // Output goes through a bounded tx buffer, which is the board's tx ring: when the host does not
-// read, the firmware drops whole frames and raises STATUS_TX_DROPPED itself. Ticks are fired at
-// their times whatever the main loop does (they are an interrupt); if the rig thread falls more
-// than a burst behind, the snapshot queue overflows and the firmware reports the lost ticks
-// (STATUS_SAMPLE_OVERRUN, seq gap), as it would on the MCU.
+// read, the firmware drops whole frames and raises STATUS_TX_DROPPED itself. Every tick is fired
+// at its own device time and followed by a main-loop pass: a rig thread the OS descheduled is a
+// paused MCU (interrupt and main loop alike), which catches up with a burst of frames rather
+// than a sample overrun the MCU would not have had.
 #pragma once
 
 #include <atomic>
