@@ -2,7 +2,7 @@
 // content into a pty, through PosixPort, the Link's reader thread, decoder, SeqTracker and
 // SPSC queue, to a consumer that checks every accepted sample against what was sent.
 //
-// The sender answers the handshake with a SimDevice, then writes `frames` RigFrames as fast as
+// The sender answers the handshake with the firmware (SimFirmware), then writes `frames` RigFrames as fast as
 // the pty takes them. Frame k carries pseudo-random counts (a function of k), so an accepted
 // frame with any wrong field is caught. Per frame: dropped with drop_probability, else
 // corrupted with corrupt_probability (1..3 flipped bits, or one byte overwritten). The last
