@@ -291,6 +291,35 @@ TEST_F(LinkTest, FollowsADeviceResetWhileConnected) {
   ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 2510; }));
 }
 
+// the simulated rig as the qemu bench board: the firmware's bench source follows bench_motion,
+// moves only while streaming, and frame n of the trajectory shows it after n + 1 ticks
+TEST_F(LinkTest, ABenchBoardFollowsBenchMotionExactly) {
+  SimRigConfig sc;
+  sc.device.bench_encoder = true;
+  start(sc);
+  ASSERT_TRUE(streaming_frames(5));
+  const std::size_t before = received_.size();
+  sim_->step(999, 999, 1);  // a bench board's encoders ignore the motion source and steps
+  link_->bench_motion(1000, -400, 10, cathlab_rig_InputBit_INPUT_PEDAL_FLUORO);
+  link_->bench_motion(-3, 0, 0, 0);
+  ASSERT_TRUE(drain_until([&] { return received_.size() > before + 40; }));
+  // the first frame that moved starts the trajectory: 100 / -40 per tick, then -3 on one tick
+  std::size_t m = before;
+  while (m < received_.size() && received_[m].insertion.raw == 0) ++m;
+  ASSERT_LT(m + 30, received_.size());
+  for (std::size_t j = 0; j < 30; ++j) {
+    const RigSample& s = received_[m + j];
+    const std::int32_t k = static_cast<std::int32_t>(std::min<std::size_t>(j + 1, 10));
+    EXPECT_EQ(s.insertion.raw, 100 * k - (j >= 10 ? 3 : 0)) << j;
+    EXPECT_EQ(s.twist.raw, -40 * k) << j;
+  }
+  // the pedal shows after the firmware's 5 ms debounce, i.e. not on the segment's first tick
+  EXPECT_EQ(received_[m].inputs & cathlab_rig_InputBit_INPUT_PEDAL_FLUORO, 0u);
+  EXPECT_NE(received_[m + 5].inputs & cathlab_rig_InputBit_INPUT_PEDAL_FLUORO, 0u);
+  EXPECT_EQ(link_->stats().lost, 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
 TEST_F(LinkTest, HostSideStopAndRestart) {
   start();
   ASSERT_TRUE(streaming_frames(10));
