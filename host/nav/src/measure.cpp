@@ -1,0 +1,92 @@
+// measure — what the step reports and what the next placement needs: per-node wall distance,
+// normal and contact flag (with per-node warm-start hints), midpoint distances (a coarse
+// element can bulge out between its nodes), nodal wall forces from the same Gauss rule the rod
+// integrates with, and the tip's vessel.
+#include <algorithm>
+#include <cmath>
+
+#include "stages.hpp"
+
+namespace cathlab::nav {
+
+namespace {
+
+struct Rule {
+  int n;
+  double x[4], w[4];
+};
+const Rule& rule(int n) {
+  static const Rule r1{1, {0.5}, {1.0}};
+  static const Rule r2{2, {0.5 - 0.28867513459481287, 0.5 + 0.28867513459481287}, {0.5, 0.5}};
+  static const Rule r3{3, {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417}, {5.0 / 18.0, 8.0 / 18.0, 5.0 / 18.0}};
+  static const Rule r4{4,
+                       {0.5 - 0.4305681557970263, 0.5 - 0.1699905217924281, 0.5 + 0.1699905217924281,
+                        0.5 + 0.4305681557970263},
+                       {0.1739274225687269, 0.3260725774312731, 0.3260725774312731, 0.1739274225687269}};
+  return n <= 1 ? r1 : n == 2 ? r2 : n == 3 ? r3 : r4;
+}
+
+inline double node_radius(const Model& m, int i) {
+  const int ne = m.rod.nelem();
+  double r = m.rod.elem[std::min(i, ne - 1)].radius;
+  if (i > 0) r = std::max(r, m.rod.elem[std::min(i - 1, ne - 1)].radius);
+  return r;
+}
+
+}  // namespace
+
+void measure(const Model& m, State& st, const WallPotential& wall) {
+  const rod::RodData& d = st.rod;
+  const int f = d.first, hi = m.nnode() - 1;
+  StepReport& rep = st.report;
+  const double eps = m.settings.contact_distance_m;
+  double pen = -1e300;
+  int contacts = 0;
+  WallSample w;
+  for (int i = f; i <= hi; ++i) {
+    const vessel::Hint* h = st.hint[i].vessel >= 0 ? &st.hint[i] : nullptr;
+    wall.query(d.pos[i], node_radius(m, i), h, w);
+    st.wall_d[i] = w.d;
+    st.wall_n[i] = w.normal;
+    if (w.vessel >= 0) st.hint[i] = w.hint;
+    st.contact[i] = (i > f && w.d > -eps) ? 1 : 0;
+    contacts += st.contact[i];
+    st.wall_force[i].setZero();
+    if (i > f && !w.behind) pen = std::max(pen, w.d);
+    if (i == hi) {
+      rep.tip_W = d.pos[i];
+      rep.tip_vessel = w.sheath ? -1 : w.vessel;
+    }
+  }
+  for (int i = 0; i < f; ++i) st.wall_force[i].setZero();
+  const Rule& r = rule(m.settings.gauss_points);
+  for (int e = f; e < hi; ++e) {
+    const double rad = m.rod.elem[e].radius, l = m.rod.elem[e].length;
+    const vessel::Hint* h = st.hint[e].vessel >= 0 ? &st.hint[e] : nullptr;
+    wall.query(0.5 * (d.pos[e] + d.pos[e + 1]), rad, h, w);
+    st.mid_d[e] = w.d;
+    if (!w.behind) pen = std::max(pen, w.d);  // the sheath lip is not the vessel wall
+    // nodal wall forces only where an end is near the wall (the potential is zero elsewhere)
+    if (std::max(st.wall_d[e], st.wall_d[e + 1]) < -l && w.d < 0.0) continue;
+    for (int g = 0; g < r.n; ++g) {
+      const double s = r.x[g], wl = r.w[g] * l;
+      wall.query((1.0 - s) * d.pos[e] + s * d.pos[e + 1], rad, h, w);
+      st.wall_force[e] -= wl * (1.0 - s) * w.gradient;
+      st.wall_force[e + 1] -= wl * s * w.gradient;
+    }
+  }
+  double fmax = 0.0, fsum = 0.0;
+  for (int i = f + 1; i <= hi; ++i) {
+    const double fn = st.wall_force[i].norm();
+    fmax = std::max(fmax, fn);
+    fsum += fn;
+  }
+  rep.max_penetration_m = pen;
+  rep.max_wall_force_n = fmax;
+  rep.total_wall_force_n = fsum;
+  rep.contact_nodes = contacts;
+  rep.inserted_m = st.inserted_m;
+  rep.twist_rad = st.twist_rad;
+}
+
+}  // namespace cathlab::nav
