@@ -29,17 +29,26 @@ inline CatheterDef straight_catheter(double length_m) {
   return c;
 }
 
-// the paper's Y-tube pigtail (Sec. 5): catheter 10 units = 100 mm, a loop of radius 0.4 unit
-// (the curl fits the 1-unit tube beside the shaft)
+// the paper's Y-tube pigtail (Sec. 5): catheter 10 units = 100 mm; the paper gives no head
+// dimensions, so ours: a 40 degree bend of radius 20 mm (the head leans on the tube wall, as in
+// the paper's Fig. 4), 5 mm straight, then a 300 degree curl of radius 3.5 mm
 inline CatheterDef ytube_pigtail() {
   CatheterDef c;
   c.name = "pigtail_ytube";
   c.length_m = 0.1;
-  ShapePiece arc;
-  arc.kind = ShapePiece::Kind::arc;
-  arc.radius_m = 4e-3;
-  arc.angle_rad = 1.75 * std::numbers::pi;
-  c.head.push_back(arc);
+  ShapePiece bend;
+  bend.kind = ShapePiece::Kind::arc;
+  bend.radius_m = 20e-3;
+  bend.angle_rad = 40.0 * std::numbers::pi / 180.0;
+  c.head.push_back(bend);
+  ShapePiece st;
+  st.length_m = 5e-3;
+  c.head.push_back(st);
+  ShapePiece curl;
+  curl.kind = ShapePiece::Kind::arc;
+  curl.radius_m = 3.5e-3;
+  curl.angle_rad = 300.0 * std::numbers::pi / 180.0;
+  c.head.push_back(curl);
   c.zones.push_back({"shaft", 0.0, five_french()});
   return c;
 }
