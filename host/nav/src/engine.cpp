@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <cstdio>
 
 #include "stages.hpp"
 
@@ -50,6 +52,10 @@ Engine::Engine(std::shared_ptr<const Model> model) : model_(std::move(model)) {
   state_.contact.assign(nn, 0);
   state_.wall_force.assign(nn, rod::Vec3::Zero());
   state_.mid_d.assign(nn, -1.0);
+  state_.node_p0.assign(nn, rod::Vec3::Zero());
+  state_.mid_p0.assign(nn, rod::Vec3::Zero());
+  state_.node_d0.assign(nn, std::numeric_limits<double>::infinity());
+  state_.mid_d0.assign(nn, std::numeric_limits<double>::infinity());
   state_.save_pos.assign(nn, rod::Vec3::Zero());
   state_.save_spin.assign(nn, rod::Vec3::Zero());
   state_.save_rot.assign(nn, rod::Mat3::Identity());
@@ -137,6 +143,11 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
     iterations += s2.iterations;
     measure(m, st, *wall_);
   }
+#ifdef NAV_TRACE
+  std::fprintf(stderr, "substep ins %.5f tw %.3f conv %d it %d res %.3g pen %.4g mm shifted %d lsf %d raised %d contacts %d\n", inserted_m,
+               twist_rad, s.converged, s.iterations, s.residual, st.report.max_penetration_m * 1e3, s.shifted_factors,
+               s.line_search_failures, raised, st.report.contact_nodes);
+#endif
   if (raised > 0) {
     wall_->set_alpha(m.settings.wall_alpha);
     st.report.alpha_raises += raised;

@@ -4,6 +4,7 @@
 // integrates with, and the tip's vessel.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "stages.hpp"
 
@@ -43,15 +44,27 @@ void measure(const Model& m, State& st, const WallPotential& wall) {
   double pen = -1e300;
   int contacts = 0;
   WallSample w;
+  // a point whose last exact distance d0 at p0 satisfies d0 + |p - p0| < -eps is neither in
+  // contact nor out: keep that upper bound instead of querying (the distance is 1-Lipschitz)
+  auto bound = [&](const rod::Vec3& p, const rod::Vec3& p0, double d0) { return d0 + (p - p0).norm(); };
   for (int i = f; i <= hi; ++i) {
+    st.wall_force[i].setZero();
+    const double b = bound(d.pos[i], st.node_p0[i], st.node_d0[i]);
+    if (i != hi && i > f && b < -eps) {
+      st.wall_d[i] = b;
+      st.contact[i] = 0;
+      pen = std::max(pen, b);
+      continue;
+    }
     const vessel::Hint* h = st.hint[i].vessel >= 0 ? &st.hint[i] : nullptr;
     wall.query(d.pos[i], node_radius(m, i), h, w);
     st.wall_d[i] = w.d;
     st.wall_n[i] = w.normal;
+    st.node_p0[i] = d.pos[i];
+    st.node_d0[i] = w.behind ? std::numeric_limits<double>::infinity() : w.d;
     if (w.vessel >= 0) st.hint[i] = w.hint;
     st.contact[i] = (i > f && w.d > -eps) ? 1 : 0;
     contacts += st.contact[i];
-    st.wall_force[i].setZero();
     if (i > f && !w.behind) pen = std::max(pen, w.d);
     if (i == hi) {
       rep.tip_W = d.pos[i];
@@ -62,12 +75,23 @@ void measure(const Model& m, State& st, const WallPotential& wall) {
   const Rule& r = rule(m.settings.gauss_points);
   for (int e = f; e < hi; ++e) {
     const double rad = m.rod.elem[e].radius, l = m.rod.elem[e].length;
+    const rod::Vec3 mid = 0.5 * (d.pos[e] + d.pos[e + 1]);
+    const double b = bound(mid, st.mid_p0[e], st.mid_d0[e]);
+    if (b < -eps) {
+      st.mid_d[e] = b;
+      pen = std::max(pen, b);
+    } else {
+      const vessel::Hint* h = st.hint[e].vessel >= 0 ? &st.hint[e] : nullptr;
+      wall.query(mid, rad, h, w);
+      st.mid_d[e] = w.d;
+      st.mid_p0[e] = mid;
+      st.mid_d0[e] = w.behind ? std::numeric_limits<double>::infinity() : w.d;
+      if (!w.behind) pen = std::max(pen, w.d);  // the sheath lip is not the vessel wall
+    }
+    // nodal wall forces only where the element can reach the wall: every point of the element
+    // is within l/2 of an end or the midpoint, so if all three are deeper than l/2 it is free
+    if (std::max({st.wall_d[e], st.wall_d[e + 1], st.mid_d[e]}) < -0.5 * l) continue;
     const vessel::Hint* h = st.hint[e].vessel >= 0 ? &st.hint[e] : nullptr;
-    wall.query(0.5 * (d.pos[e] + d.pos[e + 1]), rad, h, w);
-    st.mid_d[e] = w.d;
-    if (!w.behind) pen = std::max(pen, w.d);  // the sheath lip is not the vessel wall
-    // nodal wall forces only where an end is near the wall (the potential is zero elsewhere)
-    if (std::max(st.wall_d[e], st.wall_d[e + 1]) < -l && w.d < 0.0) continue;
     for (int g = 0; g < r.n; ++g) {
       const double s = r.x[g], wl = r.w[g] * l;
       wall.query((1.0 - s) * d.pos[e] + s * d.pos[e + 1], rad, h, w);

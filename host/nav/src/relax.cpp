@@ -75,6 +75,7 @@ rod::Status relax(const Model& m, State& st, WallPotential& wall) {
   d.potential = &wall;
   d.gauss_points = m.settings.gauss_points;
   d.clamped = true;
+  wall.begin_passes((m.nnode() - 1 - d.first) * std::clamp(d.gauss_points, 1, 4));
   if (m.settings.relaxation == Relaxation::semi_implicit) return relax_semi_implicit(m, st, wall);
   return rod::newton(m.rod, d, m.solver, 1.0);
 }

@@ -8,6 +8,7 @@ namespace cathlab::nav {
 WallPotential::WallPotential(const Model& m) : m_(m) {
   opt_.alpha = m.settings.wall_alpha;
   opt_.hessian = m.settings.wall_hessian;
+  slots_.resize(4 * static_cast<size_t>(m.nnode()));
 }
 
 void WallPotential::query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const {
@@ -53,12 +54,19 @@ void WallPotential::query(const rod::Vec3& p, double radius, const vessel::Hint*
 }
 
 void WallPotential::sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
-  WallSample w;
-  query(p, radius, has_last_ ? &last_ : nullptr, w);
-  if (w.vessel >= 0) {
-    last_ = w.hint;
-    has_last_ = true;
+  Slot& sl = slots_[static_cast<size_t>(cursor_ % per_pass_) % slots_.size()];
+  ++cursor_;
+  if (sl.valid && sl.d + (p - sl.p).norm() < -1e-9) {
+    ++skipped;
+    return;  // `out` arrives zeroed: no potential, no force, no stiffness
   }
+  WallSample w;
+  query(p, radius, sl.valid && sl.hint.vessel >= 0 ? &sl.hint : nullptr, w);
+  // samples behind the access plane are not cached: the sheath joins the union only there
+  sl.valid = !w.behind;
+  sl.p = p;
+  sl.d = w.d;
+  if (w.vessel >= 0) sl.hint = w.hint;
   out.value = w.value;
   out.gradient = w.gradient;
   out.hessian = w.hessian;

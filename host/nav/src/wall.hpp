@@ -19,22 +19,40 @@ struct WallSample {
   bool behind = false;                  // behind the access plane (in the sheath, not the body)
 };
 
+// Cost: a tree query is ~1 us, and most of the catheter sits well inside the lumen. The union
+// distance is 1-Lipschitz in p (a minimum over s of |p - c(s)| - r(s), each 1-Lipschitz), so a
+// sample whose cached exact distance d0 at p0 satisfies d0 + |p - p0| < 0 is certainly inside
+// and its potential is exactly zero: no query. Slots are the rod's samples in its fixed order
+// (elements first..n-1, Gauss points in order: the same count in every assembly), so during a
+// relaxation slot k is the same material point; a wrong slot only makes the bound fail.
 class WallPotential final : public rod::ExternalPotential {
  public:
   explicit WallPotential(const Model& m);
+  // the rod will now ask `samples` points per assembly pass
+  void begin_passes(int samples) const {
+    cursor_ = 0;
+    per_pass_ = samples > 0 ? samples : 1;
+  }
   // sample with an explicit hint (per-node queries)
   void query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const;
   // rod's interface: warm-started by the previous sample (the rod asks along the catheter)
   void sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const override;
   void set_alpha(double alpha) { opt_.alpha = alpha; }
   double alpha() const { return opt_.alpha; }
-  mutable long long queries = 0;
+  mutable long long queries = 0;  // tree queries made
+  mutable long long skipped = 0;  // samples answered by the bound
 
  private:
   const Model& m_;
   vessel::QueryOptions opt_;
-  mutable vessel::Hint last_;
-  mutable bool has_last_ = false;
+  struct Slot {
+    rod::Vec3 p = rod::Vec3::Zero();
+    double d = 0.0;
+    vessel::Hint hint;
+    bool valid = false;
+  };
+  mutable std::vector<Slot> slots_;  // (4 * nnode)
+  mutable int cursor_ = 0, per_pass_ = 1;
 };
 
 }  // namespace cathlab::nav

@@ -50,6 +50,9 @@ struct State {
   std::vector<unsigned char> contact; // (nnode) node touches the wall
   std::vector<rod::Vec3> wall_force;  // (nnode) wall force on each node [N]
   std::vector<double> mid_d;          // (nelem) signed distance at element midpoints [m]
+  // last exact answers, for the 1-Lipschitz skip (d0 + |p - p0| < -contact distance: no query)
+  std::vector<rod::Vec3> node_p0, mid_p0;  // (nnode)
+  std::vector<double> node_d0, mid_d0;     // (nnode); +inf = none
   // restore point of a substep
   std::vector<rod::Vec3> save_pos, save_spin;
   std::vector<rod::Mat3> save_rot;
