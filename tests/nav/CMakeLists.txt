@@ -1,3 +1,9 @@
 # navigation engine: insertion, placement, relaxation, the paper's scenarios
 cathlab_test(nav_tests engine_test.cpp scenario_test.cpp LIBS cathlab_nav LABELS nav)
 target_include_directories(nav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+# the sim command end to end on the paper's Fig. 7 manoeuvre (exit code 1 if a step failed)
+if(TARGET cathlab)
+  add_test(NAME nav_sim_cli COMMAND cathlab sim builtin:y_tube --catheter pigtail_ytube
+           --script ${PROJECT_SOURCE_DIR}/docs/examples/moves/ytube_paper.txt --json)
+  set_tests_properties(nav_sim_cli PROPERTIES LABELS nav PASS_REGULAR_EXPRESSION "\"failed_steps\": 0")
+endif()

@@ -57,7 +57,7 @@ struct Settings {
   double shaft_element_m = 10e-3; // [m] element length along the shaft
   rod::Variant variant = rod::Variant::midpoint;
   // wall
-  double wall_alpha = 1e6;        // [N/m^2] alpha of eq. 4 (potential per catheter length)
+  double wall_alpha = 1e8;        // [N/m^2] alpha of eq. 4 (potential per catheter length)
   vessel::HessianForm wall_hessian = vessel::HessianForm::exact;
   int gauss_points = 2;           // per element for the wall potential (1..4)
   double sheath_clearance_m = 0.25e-3;  // [m] sheath lumen radius minus catheter radius
