@@ -4,6 +4,7 @@ target_include_directories(nav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the sim command end to end on the paper's Fig. 7 manoeuvre (exit code 1 if a step failed)
 if(TARGET cathlab)
   add_test(NAME nav_sim_cli COMMAND cathlab sim builtin:y_tube --catheter pigtail_ytube
-           --script ${PROJECT_SOURCE_DIR}/docs/examples/moves/ytube_paper.txt --json)
+           --script ${PROJECT_SOURCE_DIR}/docs/examples/moves/ytube_paper.txt --head-element-mm 1
+           --shaft-element-mm 2 --head-region-mm 60 --json)
   set_tests_properties(nav_sim_cli PROPERTIES LABELS nav PASS_REGULAR_EXPRESSION "\"failed_steps\": 0")
 endif()

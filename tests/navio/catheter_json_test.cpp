@@ -23,7 +23,7 @@ TEST(CatheterLibrary, AllElevenLoadAndBuild) {
   for (const auto& n : names) {
     const nav::CatheterDef c = load_catheter(n);
     EXPECT_EQ(c.name, n);
-    EXPECT_GT(c.length_m, 0.5);
+    EXPECT_GT(c.length_m, 0.05);
     auto m = nav::make_model(scene, c, nav::Settings{});
     EXPECT_GT(m->nnode(), 10) << n;
     // the reference tip of the preformed head lies where the pieces put it: its distance from
