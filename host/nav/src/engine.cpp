@@ -6,7 +6,6 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <cstdio>
 
 #include "stages.hpp"
 
@@ -123,7 +122,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
   const Model& m = *model_;
   State& st = state_;
   const rod::Vec6 x1 = feed(m, st, inserted_m, twist_rad);
-  place(m, st, x1);
+  place(m, st, x1, *wall_);
   const rod::Status s = relax(m, st, *wall_);
   iterations += s.iterations;
   st.report.residual = s.residual;
@@ -143,11 +142,6 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
     iterations += s2.iterations;
     measure(m, st, *wall_);
   }
-#ifdef NAV_TRACE
-  std::fprintf(stderr, "substep ins %.5f tw %.3f conv %d it %d res %.3g pen %.4g mm shifted %d lsf %d raised %d contacts %d\n", inserted_m,
-               twist_rad, s.converged, s.iterations, s.residual, st.report.max_penetration_m * 1e3, s.shifted_factors,
-               s.line_search_failures, raised, st.report.contact_nodes);
-#endif
   if (raised > 0) {
     wall_->set_alpha(m.settings.wall_alpha);
     st.report.alpha_raises += raised;

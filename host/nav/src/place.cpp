@@ -8,6 +8,12 @@
 // the blocks become P_j K P_j with P_j = diag(I - n n^T, I), and the normal unknown gets its
 // own decoupled row (scaled like the node's stiffness) with a zero right-hand side, so its
 // solution is 0 — the same y as eq. 30, and the matrix stays block-tridiagonal (O(n)).
+// Departure: K has no wall term, so a span that is free (or under compression, where the
+// geometric stiffness softens K) can swing far in the guess, through the wall. We keep the
+// guess only if it lowers the total energy (elastic + wall) below that of the trivial guess that
+// moves the insertion node alone; otherwise relaxation starts from the trivial guess.
+#include <algorithm>
+
 #include "stages.hpp"
 
 namespace cathlab::nav {
@@ -25,7 +31,7 @@ void apply_step(const Model& m, rod::RodData& d, int lo, int hi) {
 
 }  // namespace
 
-void place(const Model& m, State& st, const rod::Vec6& x1) {
+void place(const Model& m, State& st, const rod::Vec6& x1, const WallPotential& wall) {
   rod::RodData& d = st.rod;
   const int f = d.first, lo = f + 1, hi = m.nnode() - 1;
   switch (m.settings.placement) {
@@ -65,7 +71,33 @@ void place(const Model& m, State& st, const rod::Vec6& x1) {
         k.solve(lo, hi, d.rhs, d.step);
         bool finite = true;
         for (int i = lo; i <= hi && finite; ++i) finite = d.step[i].allFinite();
-        if (finite) apply_step(m, d, lo, hi);
+        if (finite) {
+          // the trivial guess in the rod's trial arrays, then compare energies
+          for (int i = f; i <= hi; ++i) {
+            d.trial_pos[i] = d.pos[i];
+            d.trial_rot[i] = d.rot[i];
+            d.trial_spin[i] = d.spin[i];
+          }
+          d.trial_pos[f] = d.clamp_pos;
+          d.trial_rot[f] = d.clamp_rot;
+          const rod::ExternalPotential* keep = d.potential;
+          d.potential = &wall;
+          wall.begin_passes((hi - f) * std::clamp(d.gauss_points, 1, 4));
+          const double e_trivial = rod::energy_at(m.rod, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
+          apply_step(m, d, lo, hi);
+          d.pos[f] = d.clamp_pos;
+          d.rot[f] = d.clamp_rot;
+          const double e_placed = rod::energy_at(m.rod, d, 1.0, d.pos, d.rot, d.spin);
+          d.potential = keep;
+          if (!(e_placed <= e_trivial)) {
+            for (int i = lo; i <= hi; ++i) {
+              d.pos[i] = d.trial_pos[i];
+              d.rot[i] = d.trial_rot[i];
+              d.spin[i] = d.trial_spin[i];
+            }
+            ++st.placement_rejects;
+          }
+        }
       }
       break;
     }

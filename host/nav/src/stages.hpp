@@ -12,7 +12,7 @@ namespace cathlab::nav {
 rod::Vec6 feed(const Model& m, State& st, double inserted_m, double twist_rad);
 
 // guesses the configuration for the insertion increment x1 (paper eqs. 26-30, or rigid/none)
-void place(const Model& m, State& st, const rod::Vec6& x1);
+void place(const Model& m, State& st, const rod::Vec6& x1, const WallPotential& wall);
 
 // relaxes to equilibrium on elastic + wall energy; returns the rod's status
 rod::Status relax(const Model& m, State& st, WallPotential& wall);

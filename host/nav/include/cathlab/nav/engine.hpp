@@ -62,6 +62,7 @@ struct State {
   std::vector<rod::Vec6> pen_grad;
   StepReport report;
   long long warnings = 0;             // failed substeps at the finest subdivision
+  long long placement_rejects = 0;    // tangential guesses worse than the trivial one
 };
 
 class WallPotential;

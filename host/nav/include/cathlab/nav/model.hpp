@@ -50,16 +50,16 @@ enum class Relaxation {
 
 struct Settings {
   // discretisation
-  double head_element_m = 2e-3;   // [m] element length in the head region
+  double head_element_m = 1.5e-3; // [m] element length in the head region
   double tip_element_m = 0.25e-3; // [m] the last element: the wall potential is sampled at Gauss
                                   // points, so a free tip can poke out by ~0.2 of this length
   double head_region_m = 0.12;    // [m] fine region behind the tip
-  double shaft_element_m = 10e-3; // [m] element length along the shaft
+  double shaft_element_m = 3e-3;  // [m] element length along the shaft
   rod::Variant variant = rod::Variant::midpoint;
   // wall
   double wall_alpha = 1e8;        // [N/m^2] alpha of eq. 4 (potential per catheter length)
   vessel::HessianForm wall_hessian = vessel::HessianForm::exact;
-  int gauss_points = 2;           // per element for the wall potential (1..4)
+  int gauss_points = 3;           // per element for the wall potential (1..4)
   double sheath_clearance_m = 0.25e-3;  // [m] sheath lumen radius minus catheter radius
   double contact_distance_m = 0.05e-3;  // [m] a node with d > -this counts as touching (placement)
   // steps
@@ -72,7 +72,7 @@ struct Settings {
   int max_alpha_raises = 2;             // before that, alpha x10 and relax again, this many times
   // relaxation
   double force_tolerance_n = 1e-5;      // [N] Newton stops when nodal forces are below this
-  int max_iterations = 30;              // Newton iterations per substep
+  int max_iterations = 60;              // Newton iterations per substep
   double max_newton_move_m = 2e-3;      // [m] largest nodal move per Newton iteration
   double max_newton_rotation_rad = 0.5; // [rad] largest nodal rotation per Newton iteration
   int penalty_iterations = 400;         // semi-implicit relaxation: sweeps per substep

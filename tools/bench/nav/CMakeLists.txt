@@ -1,0 +1,2 @@
+cathlab_benchmark(bench_nav nav_bench.cpp LIBS cathlab_navio)
+cathlab_warnings(bench_nav)

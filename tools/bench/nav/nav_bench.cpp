@@ -1,0 +1,90 @@
+// Google Benchmarks of one navigation step (feed + place + relax + report).
+//   ArchStep: 5 F Cobra from the femoral access of builtin aortic_arch_I at the default settings,
+//             parked with the head in the iliac/aorta, alternating +0.5 / -0.5 mm pushes.
+//   Full1m:   a 5 F catheter with 1 mm elements over its whole 1.2 m, 1 m inserted in a straight
+//             1.3 m tube (1000 active elements), alternating +0.5 / -0.5 mm pushes.
+// Each repetition is one step (Iterations(1)), so median and p99 are per-step figures.
+#include <benchmark/benchmark.h>
+
+#include <algorithm>
+#include <memory>
+#include <vector>
+
+#include "cathlab/nav/engine.hpp"
+#include "cathlab/navio/catheter_json.hpp"
+#include "cathlab/vessel/builtin.hpp"
+
+namespace {
+
+using namespace cathlab;
+
+double p99(const std::vector<double>& v) {
+  std::vector<double> s = v;
+  std::sort(s.begin(), s.end());
+  return s[std::min(s.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(s.size())))];
+}
+
+nav::Engine& arch_engine(double inserted_m) {
+  static std::unique_ptr<nav::Engine> eng;
+  static double at = -1.0;
+  if (!eng || at != inserted_m) {
+    auto sc = std::make_shared<const vessel::Scene>(vessel::build_scene(vessel::aortic_arch_scene(vessel::ArchType::I)));
+    eng = std::make_unique<nav::Engine>(sc, navio::load_catheter("cobra_c2"), nav::Settings{});
+    eng->reset(0.02, 0.0);
+    while (eng->inserted_m() < inserted_m - 1e-9 && eng->step(5e-3, 0.0).ok) {
+    }
+    at = inserted_m;
+  }
+  return *eng;
+}
+
+void ArchStep(benchmark::State& state) {
+  nav::Engine& eng = arch_engine(static_cast<double>(state.range(0)) * 1e-3);
+  double sign = 1.0;
+  int iters = 0, bad = 0;
+  for (auto _ : state) {
+    const nav::StepReport& r = eng.step(sign * 0.5e-3, 0.0);
+    sign = -sign;
+    iters += r.newton_iterations;
+    bad += !r.ok;
+    benchmark::DoNotOptimize(r.tip_W);
+  }
+  state.counters["newton_its"] = iters;
+  state.counters["not_ok"] = bad;
+  state.counters["nodes"] = eng.node_count() - eng.first_node();
+}
+BENCHMARK(ArchStep)->Arg(80)->Arg(150)->Iterations(1)->Repetitions(200)->ReportAggregatesOnly(true)
+    ->ComputeStatistics("p99", p99)->Unit(benchmark::kMillisecond);
+
+void Full1m(benchmark::State& state) {
+  static std::unique_ptr<nav::Engine> eng;
+  if (!eng) {
+    auto sc = std::make_shared<const vessel::Scene>(vessel::build_scene(vessel::straight_tube_scene(1.3, 0.004)));
+    nav::CatheterDef c;
+    c.name = "straight_1mm";
+    c.length_m = 1.2;
+    rod::Section s;
+    s.outer_diameter = 5.0 / 3.0 * 1e-3;
+    s.inner_diameter = 0.965e-3;
+    s.youngs_modulus = 500e6;
+    s.shear_modulus = 500e6 / 2.8;
+    c.zones.push_back({"shaft", 0.0, s});
+    nav::Settings st;
+    st.head_element_m = 1e-3;
+    st.shaft_element_m = 1e-3;
+    st.head_region_m = 1.2;
+    eng = std::make_unique<nav::Engine>(sc, c, st);
+    eng->reset(1.0, 0.0);
+  }
+  double sign = 1.0;
+  for (auto _ : state) {
+    const nav::StepReport& r = eng->step(sign * 0.5e-3, 0.0);
+    sign = -sign;
+    benchmark::DoNotOptimize(r.tip_W);
+  }
+  state.counters["nodes"] = eng->node_count() - eng->first_node();
+}
+BENCHMARK(Full1m)->Iterations(1)->Repetitions(200)->ReportAggregatesOnly(true)->ComputeStatistics("p99", p99)
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace
