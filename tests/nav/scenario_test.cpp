@@ -3,8 +3,11 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
+#include <vector>
 
 #include "cathlab/nav/engine.hpp"
+#include "cathlab/navio/catheter_json.hpp"
 #include "fixtures.hpp"
 
 namespace cathlab::nav {
@@ -104,6 +107,83 @@ TEST(YTube, TwistProducesTorsionOnlyWhereConfined) {
   }
   EXPECT_GT(confined, 100.0 * std::max(trunk_noise, 1e-6));
   EXPECT_GT(lag, 0.05);
+}
+
+}  // namespace
+}  // namespace cathlab::nav
+
+namespace cathlab::nav {
+namespace {
+
+// Arch (builtin aortic_arch_I, default settings, the library's 5 F Cobra C2): from the right
+// femoral sheath, push in 5 mm steps up the iliac, abdominal and descending aorta, twist 3 rad
+// to turn the head towards the arch's outer wall, push on in 2 mm steps: the tip follows the
+// access path vessel by vessel, crosses the arch and enters a supra-aortic branch (the
+// brachiocephalic trunk), and no step ever leaves the catheter more than 0.1 mm outside the wall.
+TEST(Arch, CobraFromFemoralEntersASupraAorticBranch) {
+  auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
+  const Settings s;
+  Engine eng(sc, navio::load_catheter("cobra_c2"), s);
+  ASSERT_TRUE(eng.reset(0.02, 0.0).ok);
+  const std::vector<std::string> path = {"right_common_femoral", "right_external_iliac", "right_common_iliac",
+                                         "abdominal_aorta",      "descending_aorta",     "aortic_arch"};
+  size_t at = 0;
+  double worst = -1.0;
+  auto check = [&](const StepReport& r) {
+    ASSERT_TRUE(r.ok) << "inserted " << r.inserted_m;
+    worst = std::max(worst, r.max_penetration_m);
+    const std::string v = r.tip_vessel >= 0 ? sc->tree.vessel(r.tip_vessel).name : "-";
+    // the tip moves along the path, never back to an earlier vessel or off it
+    if (at + 1 < path.size() && v == path[at + 1]) ++at;
+    if (at + 1 == path.size() && v != path[at]) return;  // past the arch: a branch, checked below
+    EXPECT_EQ(v, path[at]) << "inserted " << r.inserted_m;
+  };
+  while (eng.inserted_m() < 0.46 - 1e-9) check(eng.step(5e-3, 0.0));
+  check(eng.step(0.0, 3.0));
+  std::string branch;
+  while (eng.inserted_m() < 0.56 - 1e-9 && branch.empty()) {
+    const StepReport& r = eng.step(2e-3, 0.0);
+    check(r);
+    const std::string v = r.tip_vessel >= 0 ? sc->tree.vessel(r.tip_vessel).name : "-";
+    if (v == "brachiocephalic_trunk" || v == "left_common_carotid" || v == "left_subclavian") branch = v;
+  }
+  EXPECT_EQ(at + 1, path.size());
+  EXPECT_EQ(branch, "brachiocephalic_trunk");
+  EXPECT_LE(worst, s.max_penetration_m);
+}
+
+}  // namespace
+}  // namespace cathlab::nav
+
+namespace cathlab::nav {
+namespace {
+
+// Arch: the library's 5 F Berenstein (single 40 deg distal angle), head rolled towards the
+// arch's outer wall (twist 0 points it +x), pushed from the femoral sheath rides the outer wall
+// over the top of the descending aorta and enters the left subclavian, then follows it.
+TEST(Arch, BerensteinFromFemoralReachesTheLeftSubclavian) {
+  auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
+  const Settings s;
+  Engine eng(sc, navio::load_catheter("berenstein"), s);
+  ASSERT_TRUE(eng.reset(0.02, 0.0).ok);
+  const int lsa = sc->tree.find("left_subclavian");
+  ASSERT_GE(lsa, 0);
+  double worst = -1.0;
+  int first_in_lsa = -1, k = 0;
+  while (eng.inserted_m() < 0.54 - 1e-9) {
+    const StepReport& r = eng.step(eng.inserted_m() < 0.5 ? 5e-3 : 2e-3, 0.0);
+    ASSERT_TRUE(r.ok) << "inserted " << r.inserted_m;
+    worst = std::max(worst, r.max_penetration_m);
+    if (r.tip_vessel == lsa && first_in_lsa < 0) first_in_lsa = k;
+    ++k;
+  }
+  EXPECT_GE(first_in_lsa, 0);
+  EXPECT_EQ(eng.tip_vessel(), lsa);
+  // well inside the branch: the tip is past the parent's wall by more than its own radius
+  const vessel::Vessel& v = sc->tree.vessel(lsa);
+  const rod::Vec3 ostium = v.line.position(0.0);
+  EXPECT_GT((eng.report().tip_W - ostium).norm(), 2.0 * v.r_max_m);
+  EXPECT_LE(worst, s.max_penetration_m);
 }
 
 }  // namespace

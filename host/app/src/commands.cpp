@@ -6,12 +6,14 @@ namespace cathlab::app {
 int demo_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int sim_main(int argc, char** argv);
+int bench_nav_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
       {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"sim", "run a move script on a catheter in a scene, report every step", sim_main},
+      {"bench-nav", "navigation stability map and speed/accuracy sweep (CSV + PNG)", bench_nav_main},
       {nullptr, nullptr, nullptr},
   };
   return table;

@@ -1,0 +1,209 @@
+// cathlab bench-nav — the navigation engine's figures (docs/nav.md):
+//   --stability  the stability map: insertion step x wall alpha x element length for
+//                (a) Newton + tangential placement, (b) Newton without placement, (c) the
+//                semi-implicit force-penalty relaxation; each cell: converge / diverge / escape
+//   --accuracy   speed vs accuracy on the arch: element length, head length, alpha, tolerance
+//                against a fine converged reference; tip error [mm] vs time per step [ms]
+// Writes CSV into --out DIR (default .) and, if /usr/bin/python3 is there, PNG charts through
+// tools/nav/plot_nav.py. Substeps are never subdivided here (max_halvings = 0): the raw method.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "cathlab/nav/engine.hpp"
+#include "cathlab/navio/catheter_json.hpp"
+#include "cathlab/vessel/builtin.hpp"
+#include "command.hpp"
+
+#ifndef CATHLAB_SOURCE_DIR
+#define CATHLAB_SOURCE_DIR "."
+#endif
+
+namespace cathlab::app {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+nav::CatheterDef straight5f(double len) {
+  nav::CatheterDef c;
+  c.name = "straight_5f";
+  c.length_m = len;
+  rod::Section s;
+  s.outer_diameter = 5.0 / 3.0 * 1e-3;
+  s.inner_diameter = 0.965e-3;
+  s.youngs_modulus = 500e6;
+  s.shear_modulus = 500e6 / 2.8;
+  c.zones.push_back({"shaft", 0.0, s});
+  return c;
+}
+
+struct Method {
+  const char* name;
+  nav::Placement placement;
+  nav::Relaxation relaxation;
+};
+const Method kMethods[] = {{"newton_tangential", nav::Placement::tangential, nav::Relaxation::newton},
+                           {"newton_no_placement", nav::Placement::none, nav::Relaxation::newton},
+                           {"semi_implicit_penalty", nav::Placement::none, nav::Relaxation::semi_implicit}};
+
+// torus tube (bend radius 50 mm, lumen 5 mm): a straight 5 F catheter pushed 60 mm must ride
+// the outer wall round the bend
+int stability(const std::filesystem::path& out) {
+  auto sc = std::make_shared<const vessel::Scene>(vessel::build_scene(vessel::torus_tube_scene(0.05, 0.005, 270.0)));
+  std::ofstream csv(out / "nav_stability.csv");
+  csv << "method,step_mm,alpha,element_mm,outcome,worst_penetration_mm,failed_substeps,newton_iterations,ms_per_substep\n";
+  const double steps_mm[] = {0.5, 1.0, 2.0, 4.0};
+  const double alphas[] = {1e6, 1e7, 1e8, 1e9};
+  const double elems_mm[] = {1.0, 2.0, 4.0};
+  for (const Method& me : kMethods)
+    for (double el : elems_mm)
+      for (double a : alphas)
+        for (double st : steps_mm) {
+          nav::Settings s;
+          s.placement = me.placement;
+          s.relaxation = me.relaxation;
+          s.wall_alpha = a;
+          s.head_element_m = el * 1e-3;
+          s.shaft_element_m = el * 1e-3;
+          s.head_region_m = 0.0;
+          s.max_push_substep_m = st * 1e-3;
+          s.max_halvings = 0;
+          s.max_alpha_raises = 0;
+          s.max_penetration_m = 1e9;  // record, do not refuse
+          nav::Engine eng(sc, straight5f(0.3), s);
+          eng.reset(0.01, 0.0);
+          double worst = -1e300;
+          int failed = 0, its = 0, subs = 0;
+          bool finite = true;
+          const auto t0 = Clock::now();
+          while (eng.inserted_m() < 0.07 - 1e-9) {
+            const nav::StepReport& r = eng.step(st * 1e-3, 0.0);
+            worst = std::max(worst, r.max_penetration_m);
+            failed += !r.ok;
+            its += r.newton_iterations;
+            subs += std::max(1, r.substeps);
+            for (int i = eng.first_node(); i < eng.node_count(); ++i) finite = finite && eng.positions()[i].allFinite();
+            if (!r.reached || !finite) break;
+          }
+          const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / std::max(1, subs);
+          const bool reached = eng.inserted_m() >= 0.07 - 1e-9;
+          const char* outcome = !finite || !reached || failed > 0 ? "diverge" : worst > 0.1e-3 ? "escape" : "converge";
+          csv << me.name << ',' << st << ',' << a << ',' << el << ',' << outcome << ',' << worst * 1e3 << ',' << failed
+              << ',' << its << ',' << ms << '\n';
+          std::printf("%-22s step %4.1f mm alpha %7.0e elem %3.0f mm: %-8s worst %9.4f mm failed %3d its %5d %.2f ms/substep\n",
+                      me.name, st, a, el, outcome, worst * 1e3, failed, its, ms);
+          std::fflush(stdout);
+        }
+  return 0;
+}
+
+struct Run {
+  rod::Vec3 tip;
+  double ms_per_step;
+  int not_ok;
+};
+
+// push the Cobra from the femoral access to `depth` in 2 mm steps
+Run arch_run(const nav::Settings& s, double depth) {
+  static auto sc = std::make_shared<const vessel::Scene>(vessel::build_scene(vessel::aortic_arch_scene(vessel::ArchType::I)));
+  nav::Engine eng(sc, navio::load_catheter("cobra_c2"), s);
+  eng.reset(0.02, 0.0);
+  int steps = 0, bad = 0;
+  const auto t0 = Clock::now();
+  while (eng.inserted_m() < depth - 1e-9) {
+    bad += !eng.step(2e-3, 0.0).ok;
+    ++steps;
+    if (steps > 2000) break;
+  }
+  const double ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count() / std::max(1, steps);
+  return {eng.report().tip_W, ms, bad};
+}
+
+int accuracy(const std::filesystem::path& out, double depth) {
+  std::ofstream csv(out / "nav_accuracy.csv");
+  csv << "sweep,value,head_element_mm,shaft_element_mm,head_region_mm,alpha,tolerance_n,tip_error_mm,ms_per_step,not_ok\n";
+  nav::Settings ref;
+  ref.head_element_m = 0.75e-3;
+  ref.shaft_element_m = 1.5e-3;
+  ref.head_region_m = 0.2;
+  ref.gauss_points = 4;
+  ref.force_tolerance_n = 1e-7;
+  ref.max_iterations = 100;
+  const Run r0 = arch_run(ref, depth);
+  std::printf("reference: tip %.3f %.3f %.3f mm, %.2f ms/step, %d not ok\n", r0.tip.x() * 1e3, r0.tip.y() * 1e3,
+              r0.tip.z() * 1e3, r0.ms_per_step, r0.not_ok);
+  auto one = [&](const char* sweep, double value, const nav::Settings& s) {
+    const Run r = arch_run(s, depth);
+    const double err = (r.tip - r0.tip).norm() * 1e3;
+    csv << sweep << ',' << value << ',' << s.head_element_m * 1e3 << ',' << s.shaft_element_m * 1e3 << ','
+        << s.head_region_m * 1e3 << ',' << s.wall_alpha << ',' << s.force_tolerance_n << ',' << err << ','
+        << r.ms_per_step << ',' << r.not_ok << '\n';
+    csv.flush();
+    std::printf("%-14s %8.3g: tip error %8.4f mm, %7.2f ms/step, %d not ok\n", sweep, value, err, r.ms_per_step, r.not_ok);
+    std::fflush(stdout);
+  };
+  for (double he : {0.75, 1.0, 1.5, 2.0, 3.0}) {
+    nav::Settings s;
+    s.head_element_m = he * 1e-3;
+    s.shaft_element_m = std::max(s.shaft_element_m, s.head_element_m);
+    one("head_element", he, s);
+  }
+  for (double se : {1.5, 3.0, 5.0, 8.0}) {
+    nav::Settings s;
+    s.shaft_element_m = se * 1e-3;
+    one("shaft_element", se, s);
+  }
+  for (double hr : {40.0, 80.0, 120.0, 200.0}) {
+    nav::Settings s;
+    s.head_region_m = hr * 1e-3;
+    one("head_region", hr, s);
+  }
+  for (double a : {1e7, 1e8, 1e9}) {
+    nav::Settings s;
+    s.wall_alpha = a;
+    one("alpha", a, s);
+  }
+  for (double t : {1e-6, 1e-5, 1e-4, 1e-3}) {
+    nav::Settings s;
+    s.force_tolerance_n = t;
+    one("tolerance", t, s);
+  }
+  return 0;
+}
+
+}  // namespace
+
+int bench_nav_main(int argc, char** argv) {
+  std::filesystem::path out = ".";
+  bool stab = false, acc = false;
+  double depth = 0.2;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--stability") stab = true;
+    else if (a == "--accuracy") acc = true;
+    else if (a == "--out" && i + 1 < argc) out = argv[++i];
+    else if (a == "--depth-mm" && i + 1 < argc) depth = std::atof(argv[++i]) * 1e-3;
+    else {
+      std::printf("usage: cathlab bench-nav [--stability] [--accuracy [--depth-mm 200]] [--out DIR]\n");
+      return a == "--help" ? 0 : 2;
+    }
+  }
+  if (!stab && !acc) stab = acc = true;
+  std::filesystem::create_directories(out);
+  if (stab) stability(out);
+  if (acc) accuracy(out, depth);
+  const std::string script = std::string(CATHLAB_SOURCE_DIR) + "/tools/nav/plot_nav.py";
+  if (std::filesystem::exists("/usr/bin/python3") && std::filesystem::exists(script)) {
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + out.string() + "'";
+    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "bench-nav: plotting failed (%s)\n", cmd.c_str());
+  }
+  return 0;
+}
+
+}  // namespace cathlab::app
