@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -184,6 +185,49 @@ TEST(Arch, BerensteinFromFemoralReachesTheLeftSubclavian) {
   const rod::Vec3 ostium = v.line.position(0.0);
   EXPECT_GT((eng.report().tip_W - ostium).norm(), 2.0 * v.r_max_m);
   EXPECT_LE(worst, s.max_penetration_m);
+}
+
+}  // namespace
+}  // namespace cathlab::nav
+
+namespace cathlab::nav {
+namespace {
+
+// Model no more than the scene needs: the default model (1.5 mm elements over the 120 mm head,
+// graded to 3 mm along the shaft) against the full model (1.5 mm everywhere) on the arch, Cobra
+// pushed 400 mm from the femoral sheath (through the iliac bends into the descending aorta): tips
+// within 0.1 mm with well under half the active nodes. Measured (docs/nav.md): the coarser shaft
+// needs more Newton iterations, so the wall time drops only ~10%; it is printed, not asserted.
+TEST(Arch, ReducedModelMatchesFullWithFewerNodes) {
+  auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
+  const CatheterDef c = navio::load_catheter("cobra_c2");
+  auto run = [&](const Settings& s, double& work, double& secs, int& nodes) {
+    Engine eng(sc, c, s);
+    eng.reset(0.02, 0.0);
+    work = 0.0;
+    secs = 0.0;
+    while (eng.inserted_m() < 0.40 - 1e-9) {
+      const StepReport& r = eng.step(5e-3, 0.0);
+      EXPECT_TRUE(r.ok);
+      work += static_cast<double>(eng.node_count() - 1 - eng.first_node()) * std::max(1, r.newton_iterations);
+      secs += r.solve_time_s;
+    }
+    nodes = eng.node_count() - eng.first_node();
+    return eng.report().tip_W;
+  };
+  Settings full;
+  full.head_region_m = 1.0;
+  full.shaft_element_m = full.head_element_m;
+  const Settings reduced;
+  double w_full, t_full, w_red, t_red;
+  int n_full, n_red;
+  const rod::Vec3 tip_full = run(full, w_full, t_full, n_full);
+  const rod::Vec3 tip_red = run(reduced, w_red, t_red, n_red);
+  std::printf("full: %d nodes, %.0f node-iterations, %.3f s; reduced: %d nodes, %.0f node-iterations, %.3f s; tip "
+              "difference %.4f mm\n",
+              n_full, w_full, t_full, n_red, w_red, t_red, (tip_full - tip_red).norm() * 1e3);
+  EXPECT_LT((tip_full - tip_red).norm(), 0.1e-3);
+  EXPECT_LT(2 * n_red, n_full);
 }
 
 }  // namespace
