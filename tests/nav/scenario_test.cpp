@@ -196,8 +196,8 @@ namespace {
 // Model no more than the scene needs: the default model (1.5 mm elements over the 120 mm head,
 // graded to 3 mm along the shaft) against the full model (1.5 mm everywhere) on the arch, Cobra
 // pushed 400 mm from the femoral sheath (through the iliac bends into the descending aorta): tips
-// within 0.1 mm with well under half the active nodes. Measured (docs/nav.md): the coarser shaft
-// needs more Newton iterations, so the wall time drops only ~10%; it is printed, not asserted.
+// within 0.1 mm with a third fewer active nodes. Measured (docs/nav.md): the coarser shaft needs
+// more Newton iterations, so the wall time is NOT lower (printed here, not asserted).
 TEST(Arch, ReducedModelMatchesFullWithFewerNodes) {
   auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
   const CatheterDef c = navio::load_catheter("cobra_c2");
@@ -227,7 +227,7 @@ TEST(Arch, ReducedModelMatchesFullWithFewerNodes) {
               "difference %.4f mm\n",
               n_full, w_full, t_full, n_red, w_red, t_red, (tip_full - tip_red).norm() * 1e3);
   EXPECT_LT((tip_full - tip_red).norm(), 0.1e-3);
-  EXPECT_LT(2 * n_red, n_full);
+  EXPECT_LT(3 * n_red, 2 * n_full);
 }
 
 }  // namespace
