@@ -196,9 +196,9 @@ namespace {
 // Model no more than the scene needs: the default model (1.5 mm elements over the 120 mm head,
 // graded to 3 mm along the shaft) against the full model (1.5 mm everywhere) on the arch, Cobra
 // pushed 400 mm from the femoral sheath (through the iliac bends into the descending aorta): tips
-// within 0.1 mm with a third fewer active nodes. Measured (docs/nav.md): the coarser shaft needs
-// more Newton iterations, so the wall time is NOT lower (printed here, not asserted).
-TEST(Arch, ReducedModelMatchesFullWithFewerNodes) {
+// within 0.1 mm with a third fewer active nodes and less work (active nodes x Newton iterations,
+// summed over the steps: a deterministic cost; the wall time is printed, not asserted).
+TEST(Arch, ReducedModelMatchesFullAtLowerCost) {
   auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
   const CatheterDef c = navio::load_catheter("cobra_c2");
   auto run = [&](const Settings& s, double& work, double& secs, int& nodes) {
@@ -218,7 +218,10 @@ TEST(Arch, ReducedModelMatchesFullWithFewerNodes) {
   Settings full;
   full.head_region_m = 1.0;
   full.shaft_element_m = full.head_element_m;
-  const Settings reduced;
+  Settings reduced;
+  // equilibria in the compressed iliac span are flat: converge both tightly so that the
+  // difference measured is the model's, not the stopping rule's
+  full.force_tolerance_n = reduced.force_tolerance_n = 1e-7;
   double w_full, t_full, w_red, t_red;
   int n_full, n_red;
   const rod::Vec3 tip_full = run(full, w_full, t_full, n_full);
@@ -228,6 +231,7 @@ TEST(Arch, ReducedModelMatchesFullWithFewerNodes) {
               n_full, w_full, t_full, n_red, w_red, t_red, (tip_full - tip_red).norm() * 1e3);
   EXPECT_LT((tip_full - tip_red).norm(), 0.1e-3);
   EXPECT_LT(3 * n_red, 2 * n_full);
+  EXPECT_LT(w_red, w_full);
 }
 
 }  // namespace
