@@ -58,7 +58,6 @@ Engine::Engine(std::shared_ptr<const Model> model) : model_(std::move(model)) {
   state_.save_pos.assign(nn, rod::Vec3::Zero());
   state_.save_spin.assign(nn, rod::Vec3::Zero());
   state_.save_rot.assign(nn, rod::Mat3::Identity());
-  state_.pen_grad.assign(nn, rod::Vec6::Zero());
   reset();
 }
 
@@ -93,10 +92,8 @@ const StepReport& Engine::reset(double inserted_m, double twist_rad) {
   st.inserted_m = ins0;
   st.twist_rad = twist_rad;
   st.warnings = 0;
-  int iters = 0;
   relax(m, st, *wall_);
   measure(m, st, *wall_);
-  (void)iters;
   st.target_inserted_m = ins0;
   st.target_twist_rad = twist_rad;
   set_target(inserted_m, twist_rad);

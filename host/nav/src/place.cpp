@@ -20,8 +20,7 @@ namespace cathlab::nav {
 
 namespace {
 
-void apply_step(const Model& m, rod::RodData& d, int lo, int hi) {
-  (void)m;
+void apply_step(rod::RodData& d, int lo, int hi) {
   for (int i = lo; i <= hi; ++i) {
     d.pos[i] += d.step[i].head<3>();
     rod::rotate_left(d.rot[i], d.step[i].tail<3>());
@@ -84,7 +83,7 @@ void place(const Model& m, State& st, const rod::Vec6& x1, const WallPotential& 
           d.potential = &wall;
           wall.begin_passes((hi - f) * std::clamp(d.gauss_points, 1, 4));
           const double e_trivial = rod::energy_at(m.rod, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
-          apply_step(m, d, lo, hi);
+          apply_step(d, lo, hi);
           d.pos[f] = d.clamp_pos;
           d.rot[f] = d.clamp_rot;
           const double e_placed = rod::energy_at(m.rod, d, 1.0, d.pos, d.rot, d.spin);

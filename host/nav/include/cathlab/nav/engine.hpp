@@ -58,8 +58,6 @@ struct State {
   std::vector<rod::Mat3> save_rot;
   int save_first = 0;
   double save_inserted = 0.0, save_twist = 0.0;
-  // semi-implicit relaxation scratch
-  std::vector<rod::Vec6> pen_grad;
   StepReport report;
   long long warnings = 0;             // failed substeps at the finest subdivision
   long long placement_rejects = 0;    // tangential guesses worse than the trivial one
