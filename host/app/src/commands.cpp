@@ -9,6 +9,8 @@ int render_demo_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
 int rod_main(int argc, char** argv);
+int sim_main(int argc, char** argv);
+int bench_nav_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -17,6 +19,8 @@ const Command* commands() {
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
       {"rod", "solve a static rod problem from JSON (docs/rod.md)", rod_main},
+      {"sim", "run a move script on a catheter in a scene, report every step", sim_main},
+      {"bench-nav", "navigation stability map and speed/accuracy sweep (CSV + PNG)", bench_nav_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
