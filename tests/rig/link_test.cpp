@@ -1,0 +1,481 @@
+// link over a pty pair against the simulated rig: handshake, streaming, gaps, CRC errors,
+// stalls, unplug / replug, power cycles, garbage. Every accepted sample is checked against
+// what the device sent under its seq, and the tracked motion against the motion applied.
+#include "cathlab/rig/link.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+#include "cathlab/rig/motion.hpp"
+#include "cathlab/rig/rig_state.hpp"
+#include "cathlab/rig/sim_rig.hpp"
+#include "cathlab/wire/protocol_version.hpp"
+#include "rig_test_util.hpp"
+
+namespace cathlab::rig {
+namespace {
+
+using test::wait_until;
+
+class LinkTest : public ::testing::Test {
+ protected:
+  void start(SimRigConfig sc = {}, LinkConfig lc = {}) {
+    sim_ = std::make_unique<SimRig>(std::move(sc));
+    truth_.attach(*sim_);
+    sim_->start();
+    lc.open = test::sim_opener(*sim_);
+    link_ = std::make_unique<Link>(std::move(lc));
+    link_->start();
+  }
+  void TearDown() override {
+    if (link_) link_->stop();
+    if (sim_) sim_->stop();
+  }
+  // pops everything queued; counts samples that differ from the device's frame
+  void drain() {
+    RigSample s;
+    while (link_->pop(s)) {
+      if (!truth_.matches(s)) ++wrong_;
+      received_.push_back(s);
+      tracker_.apply(s);
+    }
+  }
+  bool drain_until(const std::function<bool()>& pred, int timeout_ms = 5000) {
+    return wait_until([&] {
+      drain();
+      return pred();
+    }, timeout_ms);
+  }
+  bool streaming_frames(std::size_t n) {
+    const std::size_t target = received_.size() + n;
+    return drain_until([&] { return received_.size() >= target; });
+  }
+  // missing seqs between the first and last accepted sample of one epoch
+  std::uint64_t missing_in(std::uint32_t epoch) const {
+    std::set<std::uint32_t> seqs;
+    for (const auto& s : received_) {
+      if (s.epoch == epoch) seqs.insert(s.seq);
+    }
+    if (seqs.empty()) return 0;
+    return (*seqs.rbegin() - *seqs.begin() + 1) - seqs.size();
+  }
+
+  std::unique_ptr<SimRig> sim_;
+  std::unique_ptr<Link> link_;
+  test::Truth truth_;
+  RigTracker tracker_;
+  std::vector<RigSample> received_;
+  int wrong_{0};
+};
+
+TEST_F(LinkTest, HandshakeReadsDeviceInfoAndSetsTheRate) {
+  LinkConfig lc;
+  lc.rate_hz = 500;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(20)) << link_->stats().last_error;
+  const LinkStats st = link_->stats();
+  EXPECT_EQ(st.state, LinkState::kStreaming);
+  ASSERT_TRUE(st.have_info);
+  EXPECT_STREQ(st.info.board_id, "cathlab-sim");
+  EXPECT_EQ(st.info.protocol_version, wire::kProtocolVersion);
+  EXPECT_EQ(st.connects, 1u);
+  EXPECT_EQ(st.handshake_failures, 0u);  // the first request_info is answered and decoded
+  // the rate request took effect: later frames report a 2 ms period
+  EXPECT_EQ(received_.back().sample_period_us, 2000u);
+  EXPECT_EQ(wrong_, 0);
+  // pings are answered: a round-trip estimate appears
+  ASSERT_TRUE(drain_until([&] { return link_->stats().rtt_us > 0.0; }, 3000));
+  EXPECT_GT(link_->stats().consumer_latency_us, 0.0);
+}
+
+TEST_F(LinkTest, StreamsMotionInPhysicalUnits) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(12345, -678, 40);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 12345; }));
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().twist_counts == -678; }));
+  const Calibration& cal = tracker_.calibration();
+  EXPECT_DOUBLE_EQ(tracker_.state().insertion.value, 12345 * cal.insertion.scale);
+  EXPECT_DOUBLE_EQ(tracker_.state().twist.value, -678 * cal.twist.scale);
+  EXPECT_EQ(link_->stats().lost, 0u);
+  EXPECT_EQ(link_->stats().errors(), 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, RefusesADeviceWithAnUnknownProtocolVersion) {
+  SimRigConfig sc;
+  sc.device.protocol_version = wire::kProtocolVersion + 1;
+  start(sc);
+  ASSERT_TRUE(wait_until([&] { return link_->state() == LinkState::kIncompatible; }));
+  const LinkStats st = link_->stats();
+  EXPECT_NE(st.last_error.find("newer than this host"), std::string::npos) << st.last_error;
+  EXPECT_NE(st.last_error.find("protocol " + std::to_string(wire::kProtocolVersion + 1)), std::string::npos);
+  drain();
+  EXPECT_TRUE(received_.empty());
+}
+
+TEST_F(LinkTest, CountsEverySequenceGap) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->set_faults({0.05, 0.0, 7});
+  sim_->step(5000, 3000, 300);
+  ASSERT_TRUE(streaming_frames(400));
+  sim_->set_faults({});
+  ASSERT_TRUE(streaming_frames(20));
+  const LinkStats st = link_->stats();
+  EXPECT_GT(st.lost, 0u);
+  EXPECT_EQ(st.lost, missing_in(received_.back().epoch));
+  // each missing frame was one the device dropped
+  const auto truth = truth_.snapshot();
+  std::uint64_t dropped_in_range = 0;
+  for (std::uint32_t q = received_.front().seq; q <= received_.back().seq; ++q) {
+    // (a tx overflow — the host not reading for ~0.5 s on a loaded machine — is a drop too)
+    const FrameFate f = truth.at(q).fate;
+    if (f == FrameFate::kDropped || f == FrameFate::kTxOverflow) ++dropped_in_range;
+  }
+  EXPECT_EQ(st.lost, dropped_in_range);
+  EXPECT_EQ(st.errors(), 0u);
+  EXPECT_EQ(wrong_, 0);
+  EXPECT_EQ(tracker_.state().insertion_counts, 5000);
+  EXPECT_EQ(tracker_.state().twist_counts, 3000);
+}
+
+TEST_F(LinkTest, RejectsCorruptedFramesAndCountsThem) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->set_faults({0.0, 0.05, 11});
+  sim_->step(-7000, 2500, 300);
+  ASSERT_TRUE(streaming_frames(400));
+  sim_->set_faults({});
+  ASSERT_TRUE(streaming_frames(20));
+  const LinkStats st = link_->stats();
+  EXPECT_GT(st.crc_errors + st.cobs_errors, 0u);
+  EXPECT_EQ(st.lost, missing_in(received_.back().epoch));
+  // every corrupted frame is missing, plus at most one neighbour each (a hit delimiter)
+  const auto truth = truth_.snapshot();
+  std::uint64_t corrupted = 0;
+  std::uint64_t overflow = 0;
+  for (std::uint32_t q = received_.front().seq; q <= received_.back().seq; ++q) {
+    if (truth.at(q).fate == FrameFate::kCorrupted) ++corrupted;
+    if (truth.at(q).fate == FrameFate::kTxOverflow) ++overflow;
+  }
+  EXPECT_GE(st.lost, corrupted + overflow);
+  EXPECT_LE(st.lost, 2 * corrupted + overflow);
+  EXPECT_EQ(wrong_, 0);
+  EXPECT_EQ(tracker_.state().insertion_counts, -7000);
+  EXPECT_EQ(tracker_.state().twist_counts, 2500);
+}
+
+TEST_F(LinkTest, ReconnectsAfterUnplugAndHoldsTheState) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(1000, 200, 10);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 1000; }));
+  const std::uint32_t epoch0 = received_.back().epoch;
+  sim_->unplug(300, /*power_cycle=*/false);
+  ASSERT_TRUE(wait_until([&] { return sim_->unplugged(); }));
+  ASSERT_TRUE(wait_until([&] { return link_->state() != LinkState::kStreaming; }));
+  // motion while unplugged is not seen: the state holds and does not jump at reconnect
+  sim_->step(500, 500, 1);
+  ASSERT_TRUE(drain_until([&] { return !received_.empty() && received_.back().epoch != epoch0; }, 8000))
+      << link_->stats().last_error;
+  EXPECT_EQ(tracker_.state().insertion_counts, 1000);
+  EXPECT_EQ(tracker_.state().twist_counts, 200);
+  sim_->step(300, -50, 10);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 1300; }));
+  EXPECT_EQ(tracker_.state().twist_counts, 150);
+  const LinkStats st = link_->stats();
+  EXPECT_GE(st.disconnects, 1u);
+  EXPECT_EQ(st.connects, 2u);
+  EXPECT_EQ(tracker_.rezeros(), 1u);
+  EXPECT_EQ(tracker_.discontinuities(), 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, ReconnectsAfterAPowerCycleWithoutAJump) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(40000, -9000, 20);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 40000; }));
+  sim_->unplug(200, /*power_cycle=*/true);
+  ASSERT_TRUE(wait_until([&] { return sim_->unplugged(); }));
+  ASSERT_TRUE(drain_until([&] { return link_->stats().connects == 2 && !received_.empty() && received_.back().seq > 5 &&
+                                       received_.back().epoch > received_.front().epoch; }, 8000));
+  // the device restarted from zero counts; the host continues from the held state
+  EXPECT_EQ(tracker_.state().insertion_counts, 40000);
+  EXPECT_EQ(tracker_.state().twist_counts, -9000);
+  sim_->step(-100, 100, 5);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 39900; }));
+  EXPECT_EQ(tracker_.state().twist_counts, -8900);
+}
+
+TEST_F(LinkTest, DetectsAStallAndRecovers) {
+  LinkConfig lc;
+  lc.stall_timeout_ms = 150;  // well above scheduling hiccups on a loaded CI machine
+  lc.stall_reconnect_ms = 5000;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->stall(600);
+  ASSERT_TRUE(wait_until([&] { return link_->state() == LinkState::kStalled; }));
+  sim_->step(800, 0, 1);  // the device keeps counting during the stall
+  ASSERT_TRUE(drain_until([&] { return link_->state() == LinkState::kStreaming && tracker_.state().insertion_counts == 800; }));
+  const LinkStats st = link_->stats();
+  EXPECT_GE(st.stalls, 1u);
+  EXPECT_EQ(st.disconnects, 0u);
+  EXPECT_EQ(st.gaps, 1u);  // the stalled frames form one gap
+  EXPECT_EQ(st.lost, missing_in(received_.back().epoch));
+  EXPECT_GT(st.lost, 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, ReopensThePortAfterALongStall) {
+  LinkConfig lc;
+  lc.stall_timeout_ms = 50;
+  lc.stall_reconnect_ms = 200;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->stall(600);
+  ASSERT_TRUE(drain_until([&] { return link_->stats().connects >= 2 && link_->state() == LinkState::kStreaming; }, 8000));
+  ASSERT_TRUE(streaming_frames(10));
+  const LinkStats st = link_->stats();
+  EXPECT_GE(st.stalls, 1u);
+  EXPECT_GE(st.disconnects, 1u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, ASlowRateIsNotAStall) {
+  LinkConfig lc;
+  lc.rate_hz = 10;  // 100 ms between frames, twice the stall timeout
+  lc.stall_timeout_ms = 50;
+  start({}, lc);
+  ASSERT_TRUE(streaming_frames(8));
+  const LinkStats st = link_->stats();
+  EXPECT_EQ(received_.back().sample_period_us, 100000u);
+  EXPECT_EQ(st.stalls, 0u);
+  EXPECT_EQ(st.lost, 0u);
+}
+
+TEST_F(LinkTest, SurvivesGarbageFromTheRig) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  for (int k = 0; k < 5; ++k) {
+    sim_->garbage(3000);
+    sim_->step(1000, -1000, 20);
+    ASSERT_TRUE(streaming_frames(30));
+  }
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 5000; }));
+  EXPECT_EQ(tracker_.state().twist_counts, -5000);
+  const LinkStats st = link_->stats();
+  EXPECT_GT(st.errors(), 0u);
+  EXPECT_EQ(st.connects, 1u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST_F(LinkTest, FollowsADeviceResetWhileConnected) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  sim_->step(2500, 0, 5);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 2500; }));
+  sim_->reset_device();  // counters and seq restart; DeviceInfo says it is not streaming
+  ASSERT_TRUE(drain_until([&] { return link_->stats().restarts == 1; }));
+  ASSERT_TRUE(streaming_frames(10));
+  EXPECT_EQ(tracker_.state().insertion_counts, 2500);
+  sim_->step(10, 0, 1);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == 2510; }));
+}
+
+TEST_F(LinkTest, HostSideStopAndRestart) {
+  start();
+  ASSERT_TRUE(streaming_frames(10));
+  link_->stop();
+  EXPECT_EQ(link_->state(), LinkState::kStopped);
+  drain();
+  link_->start();
+  ASSERT_TRUE(streaming_frames(10));
+  EXPECT_EQ(link_->stats().connects, 2u);
+  // joining a device that kept streaming cuts a frame: that is not a link error
+  EXPECT_EQ(link_->stats().errors(), 0u);
+  EXPECT_EQ(link_->stats().handshake_failures, 0u);
+  EXPECT_EQ(wrong_, 0);
+}
+
+TEST(LinkNoDevice, CountsHandshakeFailuresOnASilentPort) {
+  Pty silent;  // a pty nobody answers on
+  LinkConfig lc;
+  lc.handshake_timeout_ms = 20;
+  lc.handshake_attempts = 2;
+  const std::string path = silent.slave_path();
+  lc.open = [path] { return std::make_unique<PosixPort>(path); };
+  Link link(lc);
+  link.start();
+  ASSERT_TRUE(wait_until([&] { return link.stats().handshake_failures >= 2; }));
+  link.stop();
+  const LinkStats st = link.stats();
+  EXPECT_NE(st.last_error.find("no DeviceInfo"), std::string::npos) << st.last_error;
+  EXPECT_EQ(st.connects, 0u);
+}
+
+TEST(LinkNoDevice, CountsOpenFailures) {
+  LinkConfig lc;
+  lc.reconnect_interval_ms = 5;
+  lc.open = []() -> std::unique_ptr<BytePort> { throw PortError("/dev/ttyNOPE: No such file or directory"); };
+  Link link(lc);
+  link.start();
+  ASSERT_TRUE(wait_until([&] { return link.stats().open_failures >= 3; }));
+  EXPECT_EQ(link.state(), LinkState::kDown);
+  link.stop();
+  EXPECT_NE(link.stats().last_error.find("ttyNOPE"), std::string::npos);
+}
+
+TEST(LinkConfigCheck, NamesTheBadField) {
+  LinkConfig lc;
+  try {
+    Link l(lc);
+    FAIL() << "no opener accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("LinkConfig.open"), std::string::npos);
+  }
+  lc.open = [] { return std::unique_ptr<BytePort>(); };
+  lc.stall_timeout_ms = 0;
+  EXPECT_THROW(Link l(lc), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cathlab::rig
+
+namespace cathlab::rig {
+namespace {
+
+TEST_F(LinkTest, ScriptDrivenRigArrivesWhereTheScriptEnds) {
+  start();
+  ASSERT_TRUE(streaming_frames(5));
+  // 0.2 s at 50 mm/s then 0.1 s at -20 mm/s and 180 deg/s, through the nominal scales
+  const Calibration nominal = nominal_calibration(4096, 4096);
+  auto script = std::make_shared<ScriptMotion>(parse_motion_script("0.2 50 0\n0.1 -20 180\n"), nominal.insertion.scale,
+                                               nominal.twist.scale);
+  sim_->set_motion(script);
+  const std::int64_t ins = std::llround((50 * 0.2 - 20 * 0.1) / nominal.insertion.scale);
+  const std::int64_t tw = std::llround((180 * 0.1) * std::numbers::pi / 180.0 / nominal.twist.scale);
+  ASSERT_TRUE(drain_until([&] { return tracker_.state().insertion_counts == ins && tracker_.state().twist_counts == tw; }))
+      << tracker_.state().insertion_counts << " " << tracker_.state().twist_counts;
+  EXPECT_NEAR(tracker_.state().insertion.value, 8.0, nominal.insertion.scale);
+  EXPECT_EQ(wrong_, 0);
+}
+
+}  // namespace
+}  // namespace cathlab::rig
+
+#include "cathlab/rig/rig_input.hpp"
+
+namespace cathlab::rig {
+namespace {
+
+TEST(RigInput, GivesCalibratedStateAndWarnsAboutAnotherBox) {
+  SimRig sim;
+  sim.start();
+  LinkConfig lc;
+  lc.open = test::sim_opener(sim);
+  Calibration cal = nominal_calibration(4096, 4096);
+  cal.insertion.scale = 0.01;
+  cal.insertion.direction = -1;
+  cal.device_uid = 0x12345678;  // not the simulated box
+  RigInput in(lc, cal);
+  in.start();
+  ASSERT_TRUE(wait_until([&] { return in.update().valid && in.link_up(); }));
+  sim.step(1000, 0, 10);
+  ASSERT_TRUE(wait_until([&] { return in.update().insertion_counts == 1000; }));
+  EXPECT_DOUBLE_EQ(in.state().insertion.value, -10.0);
+  EXPECT_NE(in.calibration_warning().find("12345678"), std::string::npos);
+  in.stop();
+  sim.stop();
+}
+
+}  // namespace
+}  // namespace cathlab::rig
+
+#include <unistd.h>
+
+#include "cathlab/rig/recording.hpp"
+
+namespace cathlab::rig {
+namespace {
+
+TEST_F(LinkTest, RecordingReplaysToTheLiveTrajectoryBitForBit) {
+  SimRigConfig sc;
+  sc.faults = {0.01, 0.01, 5};  // with gaps and CRC errors in the recorded stream
+  start(sc);
+  sim_->set_motion(std::make_shared<DemoMotion>(3000.0, 0.5, 900.0));
+  char dir[] = "/tmp/cathlab-rec-link-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/rec.txt";
+  std::vector<ReplayPoint> live;
+  {
+    RecordingWriter w(path);
+    RigTracker t;
+    const auto t0 = std::chrono::steady_clock::now();
+    while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(600)) {
+      RigSample s;
+      while (link_->pop(s)) {
+        w.write(s);
+        t.apply(s);
+        live.push_back({t.state().seq, t.state().t_us, t.state().insertion.value, t.state().twist.value,
+                        t.state().inputs});
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+  }
+  ASSERT_GT(live.size(), 100u) << link_state_name(link_->state()) << " " << link_->stats().last_error << " frames " << link_->stats().frames << " overflow " << link_->stats().queue_overflows;
+  const auto replayed = replay(read_recording(path), nominal_calibration(4096, 4096));
+  ASSERT_EQ(replayed.size(), live.size());
+  EXPECT_EQ(trajectory_hash(replayed), trajectory_hash(live));
+  EXPECT_GT(link_->stats().lost, 0u);
+  ::unlink(path.c_str());
+  ::rmdir(dir);
+}
+
+}  // namespace
+}  // namespace cathlab::rig
+
+namespace cathlab::rig {
+namespace {
+
+TEST_F(LinkTest, ARecordingPlayedIntoTheSimulatedRigComesBackTheSame) {
+  // a recorded pass: 400 ms of a push and a twist with a turn-around, 1 kHz, then still
+  std::vector<RigSample> rec;
+  Counts ins(123456);
+  Counts tw(-777);
+  for (std::uint32_t k = 0; k < 400; ++k) {
+    RigSample s;
+    s.seq = k;
+    s.t_us = 5000000 + 1000 * std::uint64_t{k};
+    s.epoch = 1;
+    ins = count_add(ins, k < 250 ? 7 : -3);
+    tw = count_add(tw, static_cast<std::int32_t>(k % 5));
+    s.insertion = ins;
+    s.twist = tw;
+    rec.push_back(s);
+  }
+  const auto want = replay(rec, nominal_calibration(4096, 4096));
+  start();
+  sim_->set_motion(std::make_shared<RecordedMotion>(rec));  // starts with the stream already running
+  const std::int64_t want_ins = 249 * 7 - 150 * 3;          // first sample is the reference
+  std::int64_t lo = 0;
+  std::int64_t hi = 0;
+  ASSERT_TRUE(drain_until([&] {
+    lo = std::min(lo, tracker_.state().insertion_counts);
+    hi = std::max(hi, tracker_.state().insertion_counts);
+    return tracker_.state().insertion_counts == want_ins && received_.size() > 500;
+  })) << tracker_.state().insertion_counts;
+  // the live state ends exactly where replaying the file ends, and passed the same extremes
+  EXPECT_EQ(tracker_.state().insertion.value, want.back().insertion_mm);
+  EXPECT_EQ(tracker_.state().twist.value, want.back().twist_rad);
+  EXPECT_EQ(hi, 249 * 7);
+  EXPECT_EQ(lo, 0);
+  EXPECT_EQ(wrong_, 0);
+}
+
+}  // namespace
+}  // namespace cathlab::rig
