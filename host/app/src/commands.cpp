@@ -7,12 +7,14 @@ namespace cathlab::app {
 int demo_main(int argc, char** argv);
 int render_demo_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
+int scene_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
       {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
       {"render-demo", "render a synthetic fluoroscopy session to PNG frames + JSON", render_demo_main},
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
+      {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
