@@ -8,6 +8,7 @@ int demo_main(int argc, char** argv);
 int render_demo_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
+int run_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -15,6 +16,7 @@ const Command* commands() {
       {"render-demo", "render a synthetic fluoroscopy session to PNG frames + JSON", render_demo_main},
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
+      {"run", "the trainer: rig (or simulated rig) -> navigation -> fluoroscope (window or headless)", run_main},
       {nullptr, nullptr, nullptr},
   };
   return table;

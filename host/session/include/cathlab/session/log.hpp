@@ -1,0 +1,67 @@
+// log — the session log: everything that went into a run, so it replays exactly.
+//
+//   cathlab-session-log 1
+//   scene builtin:aortic_arch_I
+//   catheters angled cobra            (the catheter list; index 0 is the start)
+//   image 512 512 15                  (width, height, frame rate)
+//   s <step> <catheter> <reset> <target_inserted_m> <target_twist_rad> <inputs> <rig_seq> <tip x y z>
+//   f <frame> <t_s> <step> <fluoro> <inject> <roadmap> <lao> <cranial> <field> <iso x y z> <link>
+//   trajectory <fnv1a hex>
+//
+// Doubles are C99 hex floats (%a), so a value read back is the value written, bit for bit.
+// An "s" line is one call of Engine::set_target (after a catheter change / reset when those
+// columns say so); an "f" line is one rendered frame and the step whose result it showed. The
+// engine is deterministic, so replaying the "s" lines gives the same trajectory; the
+// trajectory hash (over every active node after every step) proves it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "cathlab/render/carm.hpp"
+#include "cathlab/render/hud.hpp"
+
+namespace cathlab::session {
+
+struct StepRecord {
+  std::int64_t step = 0;
+  int catheter = 0;            // index into SessionLog::catheters
+  bool reset = false;          // engine rebuilt / reset before this step
+  double target_inserted_m = 0.0;
+  double target_twist_rad = 0.0;
+  std::uint32_t inputs = 0;    // rig pedal levels
+  std::uint32_t rig_seq = 0;
+  Eigen::Vector3d tip_W = Eigen::Vector3d::Zero();  // engine tip after the step (scene frame) [m]
+};
+
+struct FrameRecord {
+  std::int64_t frame = 0;
+  double t_s = 0.0;
+  std::int64_t step = -1;      // the step whose snapshot this frame showed (-1: before any)
+  bool fluoro = false, inject = false, roadmap = false;
+  render::CArmPose carm;
+  render::LinkStatus link = render::LinkStatus::kNone;
+};
+
+struct SessionLog {
+  std::string scene;
+  std::vector<std::string> catheters;
+  int width = 512, height = 512;
+  double frame_hz = 15.0;
+  std::vector<StepRecord> steps;
+  std::vector<FrameRecord> frames;
+  std::uint64_t trajectory_hash = 0;
+};
+
+void write_log(const std::string& path, const SessionLog& log);   // throws std::runtime_error
+SessionLog read_log(const std::string& path);                      // throws naming line and field
+SessionLog parse_log(const std::string& text, const std::string& origin = "log");
+
+// FNV-1a over the exact bits of a span of doubles, chained
+std::uint64_t fnv1a(std::uint64_t h, const double* v, std::size_t n);
+constexpr std::uint64_t kFnvOffset = 1469598103934665603ull;
+
+}  // namespace cathlab::session

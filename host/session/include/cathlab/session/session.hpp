@@ -1,0 +1,124 @@
+// session — the trainer's real-time loop without a window: the rig drives the navigation engine
+// on a physics thread, the caller's thread forms fluoroscope frames from the newest result.
+//
+// Design note.
+//  * Two threads, no waiting between them. The physics thread drains the rig link (it is the
+//    link's one consumer), turns the tracker's absolute insertion [mm] and twist [rad] into engine
+//    targets (inserted = initial + rig - rig at the last reset, plus the keyboard's offset),
+//    calls Engine::set_target only when the target moved or was not yet reached, and publishes
+//    a Snapshot (active nodes, tip, status) through a lock-free triple buffer (latest.hpp). The
+//    frame loop takes whatever snapshot is newest at its tick; a solve that runs long only
+//    makes the picture lag, and a slow screen only skips snapshots.
+//  * Pedals come from the rig's input bits (fluoro, contrast) or-ed with the keyboard; C-arm,
+//    zoom, table, roadmap are frame-side; catheter change and reset are requests the physics
+//    thread serves between steps (a catheter change rebuilds the model).
+//  * Everything that fed the engine is logged (log.hpp): one record per set_target call, one per
+//    frame naming the step it showed. run_replay() feeds those records to a fresh engine with
+//    no clock and no threads, so it reproduces the trajectory bit for bit (checked by hash) and,
+//    with the same noise seed, the same frames.
+//  * Latency rig-frame -> pixels: a snapshot carries the host arrival time of the newest rig
+//    sample that went into its target; when a frame showing a moved target is finished, now -
+//    arrival is one latency sample (it includes the wait for the next frame tick).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cathlab/nav/model.hpp"
+#include "cathlab/render/fluoroscope.hpp"
+#include "cathlab/rig/calibration.hpp"
+#include "cathlab/rig/link.hpp"
+#include "cathlab/session/log.hpp"
+#include "cathlab/vessel/scene.hpp"
+
+namespace cathlab::session {
+
+struct SessionConfig {
+  std::string scene = "builtin:aortic_arch_I";     // file or builtin:NAME
+  std::vector<std::string> catheters = {"angled", "cobra", "straight"};  // the first is loaded
+  double catheter_length_m = 1.0;
+  nav::Settings nav;
+  double physics_hz = 250.0;    // at most this many engine calls per second (the solver costs about
+                                // the same per call for a small increment as for 1 mm, so fewer,
+                                // larger calls keep up with faster pushes)
+  double frame_hz = 15.0;       // fluoroscopy pulse rate
+  int width = 512, height = 512;
+  render::FluoroParams fluoro;
+  bool simulated_rig = true;    // HUD says SIM instead of LINK
+  bool always_fluoro = false;   // x-ray on without a pedal (scripts without pedal bits)
+  std::int64_t frames = 0;      // stop after this many frames (0: until quit)
+  bool pace_frames = true;      // frames at frame_hz on the wall clock; false: as fast as possible
+  std::string out_dir;          // "" = no files; else frame_NNNNN.png, summary.json, session.log
+  int png_every = 1;            // PNG of every n-th frame; 0 = none
+};
+// throws std::invalid_argument naming the field
+void validate(const SessionConfig& c);
+
+// what a front end (window) asks for; headless runs have none
+enum class Command {
+  kQuit, kFluoroPedal, kContrast, kToggleRoadmap, kLao, kRao, kCranial, kCaudal, kZoomIn, kZoomOut,
+  kTableHead, kTableFoot, kNextCatheter, kReset, kAdvance, kRetract,
+};
+struct UserInput {
+  Command cmd;
+  bool pressed = true;  // held keys report down (true) and up (false)
+};
+
+class FrontEnd {
+ public:
+  virtual ~FrontEnd() = default;
+  virtual void show(const render::Image& img) = 0;
+  virtual std::vector<UserInput> poll() = 0;  // never blocks
+};
+
+struct Percentiles {
+  std::int64_t n = 0;
+  double p50 = 0.0, p99 = 0.0, max = 0.0;
+};
+Percentiles percentiles(std::vector<double> v);
+
+struct Metrics {
+  std::int64_t frames = 0, pngs = 0, steps = 0;
+  double duration_s = 0.0;              // wall clock of the frame loop
+  double fluoro_time_s = 0.0;
+  double contrast_used_ml = 0.0;
+  double inserted_final_mm = 0.0, inserted_max_mm = 0.0;
+  double max_wall_force_n = 0.0;
+  double max_penetration_mm = 0.0;      // largest signed wall distance seen (<= 0: inside)
+  std::int64_t steps_not_reached = 0;   // set_target calls that ended short (retried next step)
+  std::string tip_vessel;               // vessel the tip ended in ("" outside all)
+  std::vector<std::string> tip_vessels_visited;
+  Percentiles step_ms, render_ms, latency_ms;
+  bool have_link = false;
+  rig::LinkStats link;
+};
+
+struct SessionResult {
+  Metrics metrics;
+  SessionLog log;
+  std::string summary_path, log_path;   // empty without out_dir
+  bool replay_matched = true;           // replay: every step's tip and the trajectory hash equal
+  std::int64_t replay_first_mismatch = -1;
+};
+
+// loads the scene named in the config (throws vessel::Error / std::runtime_error naming it)
+std::shared_ptr<const vessel::Scene> load_scene(const std::string& spec);
+
+// the live loop: `link` (started here, stopped at the end) drives the engine until `frames`
+// frames were shown or the front end asked to quit. fe may be null (headless).
+SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Calibration& cal, FrontEnd* fe = nullptr);
+
+// replays a log (no clock, no threads): the scene and catheters come from the log; cfg gives the
+// output (out_dir, png_every) and the image parameters
+SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg);
+
+// the summary as JSON text
+std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay);
+
+// the built-in manipulation of the default demo: femoral access up the aorta into the arch
+// under fluoroscopy, a contrast run, and a pull-back (lines of rig::parse_motion_script)
+const char* demo_script();
+
+}  // namespace cathlab::session

@@ -1,0 +1,515 @@
+// session — the live loop, the replay and the summary (design note in the header).
+#include "cathlab/session/session.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+
+#include <nlohmann/json.hpp>
+
+#include "cathlab/nav/engine.hpp"
+#include "cathlab/render_io/png.hpp"
+#include "cathlab/rig/rig_state.hpp"
+#include "cathlab/session/adapt.hpp"
+#include "cathlab/session/catheters.hpp"
+#include "cathlab/session/latest.hpp"
+#include "cathlab/vesselio/scene_json.hpp"
+
+namespace cathlab::session {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double ms_since(Clock::time_point t0) { return std::chrono::duration<double, std::milli>(Clock::now() - t0).count(); }
+
+// what the physics thread hands to the frame loop
+struct Snapshot {
+  std::int64_t step = -1;            // -1: nothing yet
+  render::CatheterPose pose;         // active nodes in render's frame
+  double inserted_m = 0.0;
+  double max_wall_force_n = 0.0;
+  int tip_vessel = -1;
+  std::uint32_t inputs = 0;          // rig pedal levels
+  render::LinkStatus link = render::LinkStatus::kNone;
+  std::int64_t rig_arrival_ns = 0;   // newest rig sample in this step's target
+  bool moved = false;                // this step's target differed from the previous one
+};
+
+// the engine plus the catheter list: applies step records (live and replay alike)
+class Sim {
+ public:
+  Sim(std::shared_ptr<const vessel::Scene> scene, const std::vector<std::string>& catheters, double length_m,
+      const nav::Settings& settings)
+      : scene_(std::move(scene)), settings_(settings) {
+    for (const auto& name : catheters) defs_.push_back(builtin_catheter(name, length_m));
+    build(0);
+  }
+
+  // one record: rebuild/reset if asked, then set_target; fills the record's tip
+  const nav::StepReport& apply(StepRecord& r) {
+    if (r.catheter != current_) build(r.catheter);
+    else if (r.reset) engine_->reset();
+    const nav::StepReport& rep = engine_->set_target(r.target_inserted_m, r.target_twist_rad);
+    r.tip_W = rep.tip_W;
+    const auto pos = engine_->positions();
+    for (int i = engine_->first_node(); i < static_cast<int>(pos.size()); ++i) hash_ = fnv1a(hash_, pos[i].data(), 3);
+    return rep;
+  }
+
+  nav::Engine& engine() { return *engine_; }
+  std::uint64_t hash() const { return hash_; }
+  int current() const { return current_; }
+  int count() const { return static_cast<int>(defs_.size()); }
+  double initial_inserted_m() const { return settings_.initial_inserted_m; }
+
+ private:
+  void build(int k) {
+    engine_.reset();
+    engine_ = std::make_unique<nav::Engine>(scene_, defs_.at(k), settings_);
+    engine_->reset();
+    current_ = k;
+  }
+  std::shared_ptr<const vessel::Scene> scene_;
+  nav::Settings settings_;
+  std::vector<nav::CatheterDef> defs_;
+  std::unique_ptr<nav::Engine> engine_;
+  int current_ = -1;
+  std::uint64_t hash_ = kFnvOffset;
+};
+
+// the frame side: C-arm, pedals, roadmap, the fluoroscope, PNG output and the frame log
+class Viewer {
+ public:
+  Viewer(const SessionConfig& cfg, const vessel::Scene& scene)
+      : cfg_(cfg), anatomy_(to_anatomy(scene)), fluoro_(anatomy_, cfg.width, cfg.height, cfg.fluoro),
+        home_(carm_from_scene(scene)), carm_(home_) {
+    if (!cfg.out_dir.empty()) std::filesystem::create_directories(cfg.out_dir);
+  }
+
+  // keyboard: frame-side commands here; physics-side ones returned for the caller
+  void handle(const UserInput& in, double dt_s) {
+    (void)dt_s;
+    switch (in.cmd) {
+      case Command::kFluoroPedal: key_fluoro_ = in.pressed; break;
+      case Command::kContrast: key_inject_ = in.pressed; break;
+      case Command::kToggleRoadmap: if (in.pressed) roadmap_ = !roadmap_; break;
+      case Command::kLao: lao_rate_ = in.pressed ? 0.5 : 0.0; break;
+      case Command::kRao: lao_rate_ = in.pressed ? -0.5 : 0.0; break;
+      case Command::kCranial: cra_rate_ = in.pressed ? 0.3 : 0.0; break;
+      case Command::kCaudal: cra_rate_ = in.pressed ? -0.3 : 0.0; break;
+      case Command::kZoomIn: if (in.pressed) carm_.field_m = std::max(0.12, carm_.field_m - 0.04); break;
+      case Command::kZoomOut: if (in.pressed) carm_.field_m = std::min(0.40, carm_.field_m + 0.04); break;
+      case Command::kTableHead: if (in.pressed) carm_.isocentre_m.z() += 0.03; break;
+      case Command::kTableFoot: if (in.pressed) carm_.isocentre_m.z() -= 0.03; break;
+      case Command::kReset: if (in.pressed) { carm_ = home_; roadmap_ = false; } break;
+      default: break;
+    }
+  }
+  void advance_arm(double dt_s) {
+    carm_.lao_rad = std::clamp(carm_.lao_rad + lao_rate_ * dt_s, -1.6, 1.6);
+    carm_.cranial_rad = std::clamp(carm_.cranial_rad + cra_rate_ * dt_s, -0.7, 0.7);
+  }
+
+  // the frame record for this tick from the snapshot
+  FrameRecord record(std::int64_t k, const Snapshot& s) const {
+    FrameRecord r;
+    r.frame = k;
+    r.t_s = static_cast<double>(k) / cfg_.frame_hz;
+    r.step = s.step;
+    r.fluoro = cfg_.always_fluoro || key_fluoro_ || (s.inputs & cathlab_rig_InputBit_INPUT_PEDAL_FLUORO);
+    r.inject = key_inject_ || (s.inputs & cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST);
+    r.roadmap = roadmap_;
+    r.carm = carm_;
+    r.link = s.link;
+    return r;
+  }
+
+  // forms (and writes) one frame; returns the image formation time [ms]
+  double frame(const FrameRecord& r, const render::CatheterPose* pose, double inserted_m, double force_n) {
+    render::FrameInput in;
+    in.t_s = r.t_s;
+    in.catheter = pose;
+    in.carm = r.carm;
+    in.fluoro_pedal = r.fluoro;
+    in.inject = r.inject;
+    in.roadmap = r.roadmap;
+    in.inserted_length_m = inserted_m;
+    in.tip_wall_force_n = force_n;
+    in.link = r.link;
+    const auto t0 = Clock::now();
+    fluoro_.render(in);
+    const double ms = ms_since(t0);
+    if (!cfg_.out_dir.empty() && cfg_.png_every > 0 && r.frame % cfg_.png_every == 0) {
+      char name[32];
+      std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(r.frame));
+      render_io::write_png((std::filesystem::path(cfg_.out_dir) / name).string(), fluoro_.image());
+      ++pngs_;
+    }
+    return ms;
+  }
+
+  const render::Image& image() const { return fluoro_.image(); }
+  const render::Fluoroscope& fluoroscope() const { return fluoro_; }
+  const render::Anatomy& anatomy() const { return anatomy_; }
+  std::int64_t pngs() const { return pngs_; }
+
+ private:
+  const SessionConfig& cfg_;
+  render::Anatomy anatomy_;
+  render::Fluoroscope fluoro_;
+  render::CArmPose home_, carm_;
+  bool key_fluoro_ = false, key_inject_ = false, roadmap_ = false;
+  double lao_rate_ = 0.0, cra_rate_ = 0.0;
+  std::int64_t pngs_ = 0;
+};
+
+render::LinkStatus hud_link(rig::LinkState s, bool simulated) {
+  switch (s) {
+    case rig::LinkState::kStreaming: return simulated ? render::LinkStatus::kSimulated : render::LinkStatus::kConnected;
+    case rig::LinkState::kStalled: return render::LinkStatus::kStale;
+    case rig::LinkState::kStopped: return render::LinkStatus::kNone;
+    default: return render::LinkStatus::kLost;
+  }
+}
+
+void fill_snapshot(Snapshot& s, nav::Engine& e, std::int64_t step) {
+  s.step = step;
+  to_pose(e, s.pose);
+  s.inserted_m = e.inserted_m();
+  s.max_wall_force_n = e.report().max_wall_force_n;
+  s.tip_vessel = e.tip_vessel();
+}
+
+// the running figures both loops keep
+struct Tally {
+  std::vector<double> step_ms, render_ms, latency_ms;
+  double inserted_max_m = 0.0, max_force_n = 0.0, max_pen_m = -std::numeric_limits<double>::infinity();
+  std::int64_t not_reached = 0;
+  std::vector<int> visited;
+  void step(const nav::StepReport& r) {
+    step_ms.push_back(r.solve_time_s * 1e3);
+    inserted_max_m = std::max(inserted_max_m, r.inserted_m);
+    max_force_n = std::max(max_force_n, r.max_wall_force_n);
+    max_pen_m = std::max(max_pen_m, r.max_penetration_m);
+    if (!r.reached) ++not_reached;
+    if (r.tip_vessel >= 0 && std::find(visited.begin(), visited.end(), r.tip_vessel) == visited.end())
+      visited.push_back(r.tip_vessel);
+  }
+};
+
+void finish(SessionResult& res, const SessionConfig& cfg, const Tally& t, Sim& sim, const Viewer& v,
+            double duration_s, bool replay) {
+  Metrics& m = res.metrics;
+  m.frames = static_cast<std::int64_t>(res.log.frames.size());
+  m.steps = static_cast<std::int64_t>(res.log.steps.size());
+  m.pngs = v.pngs();
+  m.duration_s = duration_s;
+  m.fluoro_time_s = v.fluoroscope().stats().fluoro_time_s;
+  m.contrast_used_ml = v.fluoroscope().stats().contrast_used_m3 * 1e6;
+  m.inserted_final_mm = sim.engine().inserted_m() * 1e3;
+  m.inserted_max_mm = t.inserted_max_m * 1e3;
+  m.max_wall_force_n = t.max_force_n;
+  m.max_penetration_mm = std::isfinite(t.max_pen_m) ? t.max_pen_m * 1e3 : 0.0;
+  m.steps_not_reached = t.not_reached;
+  const auto& tree = sim.engine().model().scene->tree;
+  const int tv = sim.engine().tip_vessel();
+  m.tip_vessel = tv >= 0 ? tree.vessel(tv).name : "";
+  for (int i : t.visited) m.tip_vessels_visited.push_back(tree.vessel(i).name);
+  m.step_ms = percentiles(t.step_ms);
+  m.render_ms = percentiles(t.render_ms);
+  m.latency_ms = percentiles(t.latency_ms);
+  res.log.trajectory_hash = sim.hash();
+  if (!cfg.out_dir.empty()) {
+    const std::filesystem::path dir(cfg.out_dir);
+    res.summary_path = (dir / "summary.json").string();
+    std::ofstream(res.summary_path) << summary_json(cfg, m, replay) << "\n";
+    if (!replay) {
+      res.log_path = (dir / "session.log").string();
+      write_log(res.log_path, res.log);
+    }
+  }
+}
+
+}  // namespace
+
+void validate(const SessionConfig& c) {
+  if (c.catheters.empty()) throw std::invalid_argument("catheters: at least one catheter");
+  for (const auto& n : c.catheters) builtin_catheter(n);  // throws naming the unknown one
+  if (!(c.catheter_length_m > 0.05 && c.catheter_length_m < 3.0)) throw std::invalid_argument("catheter_length_m: must be in (0.05, 3) m");
+  if (!(c.physics_hz > 0 && c.physics_hz <= 100000)) throw std::invalid_argument("physics_hz: must be in (0, 1e5]");
+  if (!(c.frame_hz > 0 && c.frame_hz <= 240)) throw std::invalid_argument("frame_hz: must be in (0, 240]");
+  if (c.width < 16 || c.height < 16 || c.width > 4096 || c.height > 4096) throw std::invalid_argument("width/height: 16..4096 px");
+  if (c.frames < 0) throw std::invalid_argument("frames: must be >= 0");
+  if (c.png_every < 0) throw std::invalid_argument("png_every: must be >= 0");
+  const std::string s = nav::validate_settings(c.nav);
+  if (!s.empty()) throw std::invalid_argument("nav: " + s);
+  render::validate(c.fluoro);
+}
+
+Percentiles percentiles(std::vector<double> v) {
+  Percentiles p;
+  p.n = static_cast<std::int64_t>(v.size());
+  if (v.empty()) return p;
+  std::sort(v.begin(), v.end());
+  auto q = [&](double f) { return v[std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size())))]; };
+  p.p50 = q(0.5);
+  p.p99 = q(0.99);
+  p.max = v.back();
+  return p;
+}
+
+std::shared_ptr<const vessel::Scene> load_scene(const std::string& spec) {
+  return std::make_shared<const vessel::Scene>(vessel::build_scene(vesselio::load_scene(spec)));
+}
+
+SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Calibration& cal, FrontEnd* fe) {
+  validate(cfg);
+  rig::validate(cal);
+  auto scene = load_scene(cfg.scene);
+  Sim sim(scene, cfg.catheters, cfg.catheter_length_m, cfg.nav);
+  Viewer viewer(cfg, *scene);
+  SessionResult res;
+  res.log.scene = cfg.scene;
+  res.log.catheters = cfg.catheters;
+  res.log.width = cfg.width;
+  res.log.height = cfg.height;
+  res.log.frame_hz = cfg.frame_hz;
+
+  // snapshot slots sized once: the pose never has more nodes than the rod
+  Latest<Snapshot> latest;
+  for (int i = 0; i < 3; ++i) latest.slot(i).pose.nodes_m.reserve(static_cast<std::size_t>(sim.engine().node_count()) + 1);
+
+  // requests from the frame loop to the physics thread
+  std::mutex req_mutex;
+  int req_next_catheter = 0, req_reset = 0;
+  double req_push_rate_m_s = 0.0;
+  std::atomic<bool> running{true};
+  Tally tally;  // physics-owned until the join
+
+  std::thread physics([&] {
+    rig::RigTracker tracker(cal);
+    rig::RigSample s;
+    std::int64_t arrival_ns = 0;
+    std::uint32_t seq = 0;
+    double ref_ins_m = 0.0, ref_tw_rad = 0.0, kb_offset_m = 0.0;
+    double last_ins = std::numeric_limits<double>::quiet_NaN(), last_tw = last_ins;
+    bool reached = true, pending_reset = false;
+    int catheter = 0;
+    const auto period = std::chrono::duration<double>(1.0 / cfg.physics_hz);
+    auto last_t = Clock::now();
+    while (running.load(std::memory_order_acquire)) {
+      const auto t_start = Clock::now();
+      while (link.pop(s)) {
+        tracker.apply(s);
+        arrival_ns = s.arrival_ns;
+        seq = s.seq;
+      }
+      const rig::RigState& rs = tracker.state();
+      const double rig_ins_m = rs.insertion.value * 1e-3, rig_tw = rs.twist.value;
+      double push_rate = 0.0;
+      {
+        std::lock_guard<std::mutex> lk(req_mutex);
+        push_rate = req_push_rate_m_s;
+        if (req_next_catheter > 0) {
+          catheter = (catheter + req_next_catheter) % sim.count();
+          req_next_catheter = 0;
+          pending_reset = true;
+        }
+        if (req_reset > 0) {
+          req_reset = 0;
+          pending_reset = true;
+        }
+      }
+      const double dt = std::chrono::duration<double>(t_start - last_t).count();
+      last_t = t_start;
+      kb_offset_m += push_rate * std::min(dt, 0.05);
+      if (pending_reset) {
+        // the catheter goes back to the sheath; the rig's present position becomes its zero
+        ref_ins_m = rig_ins_m;
+        ref_tw_rad = rig_tw;
+        kb_offset_m = 0.0;
+      }
+      StepRecord r;
+      r.step = static_cast<std::int64_t>(res.log.steps.size());
+      r.catheter = catheter;
+      r.reset = pending_reset;
+      r.target_inserted_m = sim.initial_inserted_m() + (rig_ins_m - ref_ins_m) + kb_offset_m;
+      r.target_twist_rad = rig_tw - ref_tw_rad;
+      r.inputs = rs.inputs;
+      r.rig_seq = seq;
+      const bool moved = r.target_inserted_m != last_ins || r.target_twist_rad != last_tw;
+      const bool first = res.log.steps.empty();
+      if (moved || !reached || pending_reset || first) {
+        const nav::StepReport& rep = sim.apply(r);
+        reached = rep.reached;
+        tally.step(rep);
+        res.log.steps.push_back(r);
+        last_ins = r.target_inserted_m;
+        last_tw = r.target_twist_rad;
+        pending_reset = false;
+        Snapshot& out = latest.back();
+        fill_snapshot(out, sim.engine(), r.step);
+        out.inputs = rs.inputs;
+        out.link = hud_link(link.state(), cfg.simulated_rig);
+        out.rig_arrival_ns = arrival_ns;
+        out.moved = moved;
+        latest.publish();
+      } else if (!res.log.steps.empty()) {
+        // pedals and link state change without motion: publish them too (no engine call)
+        Snapshot& out = latest.back();
+        fill_snapshot(out, sim.engine(), res.log.steps.back().step);
+        out.inputs = rs.inputs;
+        out.link = hud_link(link.state(), cfg.simulated_rig);
+        out.rig_arrival_ns = arrival_ns;
+        out.moved = false;
+        latest.publish();
+      }
+      std::this_thread::sleep_until(t_start + period);
+    }
+  });
+
+  link.start();
+  const auto t0 = Clock::now();
+  std::int64_t last_arrival = 0;
+  Snapshot empty;
+  for (std::int64_t k = 0; cfg.frames == 0 || k < cfg.frames; ++k) {
+    if (cfg.pace_frames) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(static_cast<double>(k) / cfg.frame_hz));
+    bool quit = false;
+    if (fe) {
+      for (const UserInput& in : fe->poll()) {
+        if (in.cmd == Command::kQuit) quit = true;
+        viewer.handle(in, 1.0 / cfg.frame_hz);
+        std::lock_guard<std::mutex> lk(req_mutex);
+        if (in.cmd == Command::kNextCatheter && in.pressed) ++req_next_catheter;
+        if (in.cmd == Command::kReset && in.pressed) ++req_reset;
+        if (in.cmd == Command::kAdvance) req_push_rate_m_s = in.pressed ? 0.03 : 0.0;
+        if (in.cmd == Command::kRetract) req_push_rate_m_s = in.pressed ? -0.03 : 0.0;
+      }
+    }
+    if (quit) break;
+    viewer.advance_arm(1.0 / cfg.frame_hz);
+    latest.take();
+    const Snapshot& snap = latest.front().step >= 0 ? latest.front() : empty;
+    FrameRecord fr = viewer.record(k, snap);
+    if (snap.step < 0) fr.link = hud_link(link.state(), cfg.simulated_rig);
+    tally.render_ms.push_back(
+        viewer.frame(fr, snap.step >= 0 ? &snap.pose : nullptr, snap.inserted_m, snap.max_wall_force_n));
+    if (fe) fe->show(viewer.image());
+    if (snap.moved && snap.rig_arrival_ns > last_arrival) {
+      tally.latency_ms.push_back(static_cast<double>(rig::Link::now_ns() - snap.rig_arrival_ns) * 1e-6);
+      last_arrival = snap.rig_arrival_ns;
+    }
+    res.log.frames.push_back(fr);
+  }
+  const double duration_s = ms_since(t0) * 1e-3;
+  running.store(false, std::memory_order_release);
+  physics.join();
+  link.stop();
+  // frames logged before a snapshot of their step existed cannot be: steps only grow
+  res.metrics.have_link = true;
+  res.metrics.link = link.stats();
+  finish(res, cfg, tally, sim, viewer, duration_s, false);
+  return res;
+}
+
+SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg_in) {
+  SessionConfig cfg = cfg_in;
+  cfg.scene = log.scene;
+  cfg.catheters = log.catheters;
+  cfg.width = log.width;
+  cfg.height = log.height;
+  cfg.frame_hz = log.frame_hz;
+  validate(cfg);
+  auto scene = load_scene(cfg.scene);
+  Sim sim(scene, cfg.catheters, cfg.catheter_length_m, cfg.nav);
+  Viewer viewer(cfg, *scene);
+  SessionResult res;
+  res.log = log;
+  Tally tally;
+  Snapshot snap;
+  std::size_t next = 0;
+  auto run_step = [&] {
+    StepRecord r = log.steps[next];
+    tally.step(sim.apply(r));
+    const StepRecord& want = log.steps[next];
+    const bool same = r.tip_W.x() == want.tip_W.x() && r.tip_W.y() == want.tip_W.y() && r.tip_W.z() == want.tip_W.z();
+    if (!same && res.replay_matched) {
+      res.replay_matched = false;
+      res.replay_first_mismatch = r.step;
+    }
+    res.log.steps[next] = r;
+    ++next;
+  };
+  const auto t0 = Clock::now();
+  for (const FrameRecord& fr : log.frames) {
+    while (fr.step >= 0 && static_cast<std::int64_t>(next) <= fr.step) run_step();
+    const render::CatheterPose* pose = nullptr;
+    if (fr.step >= 0) {
+      fill_snapshot(snap, sim.engine(), fr.step);
+      pose = &snap.pose;
+    }
+    tally.render_ms.push_back(viewer.frame(fr, pose, snap.inserted_m, snap.max_wall_force_n));
+  }
+  while (next < log.steps.size()) run_step();
+  finish(res, cfg, tally, sim, viewer, ms_since(t0) * 1e-3, true);
+  if (res.log.trajectory_hash != log.trajectory_hash) res.replay_matched = false;
+  return res;
+}
+
+std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay) {
+  using nlohmann::json;
+  auto pct = [](const Percentiles& p) { return json{{"n", p.n}, {"p50", p.p50}, {"p99", p.p99}, {"max", p.max}}; };
+  json j;
+  j["mode"] = replay ? "replay" : "live";
+  j["scene"] = cfg.scene;
+  j["catheters"] = cfg.catheters;
+  j["image"] = {{"width", cfg.width}, {"height", cfg.height}, {"frame_hz", cfg.frame_hz}};
+  j["frames"] = m.frames;
+  j["pngs"] = m.pngs;
+  j["steps"] = m.steps;
+  j["duration_s"] = m.duration_s;
+  j["metrics"] = {{"fluoro_time_s", m.fluoro_time_s},
+                  {"contrast_used_ml", m.contrast_used_ml},
+                  {"inserted_final_mm", m.inserted_final_mm},
+                  {"inserted_max_mm", m.inserted_max_mm},
+                  {"max_wall_force_n", m.max_wall_force_n},
+                  {"max_penetration_mm", m.max_penetration_mm},
+                  {"steps_not_reached", m.steps_not_reached},
+                  {"tip_vessel", m.tip_vessel},
+                  {"tip_vessels_visited", m.tip_vessels_visited}};
+  j["timing_ms"] = {{"step", pct(m.step_ms)}, {"render", pct(m.render_ms)}, {"rig_to_pixels", pct(m.latency_ms)}};
+  if (m.have_link) {
+    const auto& l = m.link;
+    j["link"] = {{"state", rig::link_state_name(l.state)}, {"frames", l.frames}, {"lost", l.lost}, {"gaps", l.gaps},
+                 {"crc_errors", l.crc_errors}, {"errors", l.errors()}, {"stalls", l.stalls}, {"connects", l.connects},
+                 {"disconnects", l.disconnects}, {"queue_overflows", l.queue_overflows},
+                 {"frames_per_s", l.frames_per_s}, {"rtt_us", l.rtt_us}, {"consumer_latency_us", l.consumer_latency_us},
+                 {"port", l.port_name}};
+  }
+  return j.dump(2);
+}
+
+const char* demo_script() {
+  // <duration_s> <insertion_mm_per_s> <twist_deg_per_s> [pedals]: up the iliac and the aorta
+  // under fluoroscopy, a pause, a contrast run from the arch, watch the washout, pull back a little
+  return "# femoral access -> descending aorta -> arch\n"
+         "1.0 0 0 f\n"
+         "10.0 40 0 f\n"
+         "3.0 25 20 f\n"
+         "1.0 0 0 f\n"
+         "1.5 0 0 fc\n"
+         "3.0 0 0 f\n"
+         "2.0 -20 0 f\n"
+         "1.0 0 0 -\n";
+}
+
+}  // namespace cathlab::session
