@@ -1,0 +1,70 @@
+// nav/vessel -> render: the same physical points, render's y = -LPS y, samples on the tree
+#include "cathlab/session/adapt.hpp"
+
+#include <gtest/gtest.h>
+
+#include "cathlab/nav/engine.hpp"
+#include "cathlab/session/catheters.hpp"
+#include "cathlab/session/session.hpp"
+#include "cathlab/vessel/builtin.hpp"
+
+namespace cathlab::session {
+namespace {
+
+TEST(Adapt, AnatomyFollowsTheTreeInRenderFrame) {
+  const auto scene = load_scene("builtin:aortic_arch_I");
+  const render::Anatomy a = to_anatomy(*scene, 2e-3);
+  ASSERT_EQ(static_cast<int>(a.vessels.size()), scene->tree.size());
+  for (int i = 0; i < scene->tree.size(); ++i) {
+    const auto& v = scene->tree.vessel(i);
+    const auto& rv = a.vessels[i];
+    EXPECT_EQ(rv.name, v.name);
+    EXPECT_EQ(rv.parent, v.parent);
+    const auto s = scene->tree.sample(i, 2e-3);
+    ASSERT_EQ(rv.centreline_m.size(), s.size());
+    // every sample is the tree's point with y negated, and lies on the lumen axis (d = -r)
+    for (std::size_t k = 0; k < s.size(); k += 7) {
+      EXPECT_EQ(rv.centreline_m[k].x(), s[k].p_W.x());
+      EXPECT_EQ(rv.centreline_m[k].y(), -s[k].p_W.y());
+      EXPECT_EQ(rv.radius_m[k], s[k].r_m);
+      EXPECT_LE(scene->tree.distance(s[k].p_W, 0.0), -0.9 * s[k].r_m);
+    }
+  }
+  // the descending aorta lies posterior to the ascending one: LPS y > 0 there, render y < 0
+  const int desc = scene->tree.find("descending_aorta"), asc = scene->tree.find("ascending_aorta");
+  ASSERT_GE(desc, 0);
+  EXPECT_LT(a.vessels[desc].centreline_m.front().y(), a.vessels[asc].centreline_m.back().y());
+}
+
+TEST(Adapt, PoseIsTheActiveNodesWithTheTipLast) {
+  const auto scene = load_scene("builtin:straight_tube");
+  nav::Engine e(scene, builtin_catheter("straight", 0.3), nav::Settings{});
+  e.reset(0.05, 0.0);
+  render::CatheterPose pose;
+  to_pose(e, pose);
+  ASSERT_EQ(static_cast<int>(pose.nodes_m.size()), e.node_count() - e.first_node());
+  EXPECT_EQ(pose.nodes_m.back(), lps_to_render(e.report().tip_W));
+  EXPECT_EQ(pose.outer_radius_m, e.model().max_radius_m);
+  render::validate(pose);
+}
+
+TEST(Adapt, CArmFromScene) {
+  const auto scene = load_scene("builtin:aortic_arch_I");
+  const render::CArmPose c = carm_from_scene(*scene);
+  EXPECT_NEAR(c.lao_rad, scene->c_arm.lao_deg * M_PI / 180.0, 1e-15);
+  EXPECT_EQ(c.isocentre_m, lps_to_render(*scene->c_arm.isocentre_W));
+  render::validate(c);
+}
+
+TEST(Catheters, AllBuiltinsValidateAndUnknownNamesAreListed) {
+  for (const auto& n : catheter_names()) EXPECT_EQ(nav::validate_catheter(builtin_catheter(n)), "") << n;
+  try {
+    builtin_catheter("simmons");
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("cobra"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace cathlab::session

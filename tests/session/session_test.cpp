@@ -1,0 +1,189 @@
+// end to end: a simulated rig on a real pty -> rig Link -> session (headless) -> frames; the
+// engine's tip follows the injected motion, and the log replays bit for bit.
+#include "cathlab/session/session.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+
+#include "cathlab/nav/engine.hpp"
+#include "cathlab/render_io/png.hpp"
+#include "cathlab/rig/motion.hpp"
+#include "cathlab/rig/sim_rig.hpp"
+#include "cathlab/session/catheters.hpp"
+
+namespace cathlab::session {
+namespace {
+
+namespace fs = std::filesystem;
+
+// push 15 mm/s for 1 s, twist 30 deg/s for 0.5 s, all under the fluoro pedal, then pedal up
+constexpr const char* kScript =
+    "0.2 0 0 f\n"
+    "1.0 15 0 f\n"
+    "0.5 0 30 f\n"
+    "0.4 0 0 -\n";
+constexpr double kPushMm = 15.0;
+constexpr double kTwistRad = 15.0 * std::numbers::pi / 180.0;
+
+struct LiveRun {
+  SessionConfig cfg;
+  SessionResult res;
+  rig::Calibration cal;
+};
+
+// one live session on the straight tube with a straight catheter: a push moves the tip by
+// exactly the pushed length (the rod is inextensible to ~1e-8 at these loads)
+LiveRun live_run(const std::string& out_dir) {
+  LiveRun r;
+  r.cfg.scene = "builtin:straight_tube";
+  r.cfg.catheters = {"straight", "angled"};
+  r.cfg.catheter_length_m = 0.4;
+  r.cfg.width = r.cfg.height = 96;
+  r.cfg.fluoro.noise_seed = 7;
+  r.cfg.out_dir = out_dir;
+  r.cfg.png_every = 5;
+  rig::SimRigConfig sc;
+  rig::SimRig sim(sc);
+  r.cal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+  auto motion = std::make_shared<rig::ScriptMotion>(rig::parse_motion_script(kScript), r.cal.insertion.scale,
+                                                    r.cal.twist.scale);
+  // the script plus 0.6 s for the last samples to arrive and be solved
+  r.cfg.frames = static_cast<std::int64_t>((motion->duration_s() + 0.6) * r.cfg.frame_hz);
+  sim.set_motion(motion);
+  sim.start();
+  rig::LinkConfig lc;
+  lc.open = rig::port_opener({sim.port_path(), rig::PortKind::kPosix});
+  rig::Link link(lc);
+  r.res = run_live(r.cfg, link, r.cal);
+  sim.stop();
+  return r;
+}
+
+class SessionE2E : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = fs::temp_directory_path() / ("cathlab_session_e2e_" + std::to_string(::getpid()));
+    fs::remove_all(dir_);
+    run_ = new LiveRun(live_run((dir_ / "live").string()));
+  }
+  static void TearDownTestSuite() {
+    delete run_;
+    fs::remove_all(dir_);
+  }
+  static fs::path dir_;
+  static LiveRun* run_;
+};
+fs::path SessionE2E::dir_;
+LiveRun* SessionE2E::run_ = nullptr;
+
+TEST_F(SessionE2E, FramesSummaryAndLogAreWritten) {
+  const auto& res = run_->res;
+  const auto& cfg = run_->cfg;
+  EXPECT_EQ(res.metrics.frames, cfg.frames);
+  const std::int64_t pngs = (cfg.frames + cfg.png_every - 1) / cfg.png_every;
+  EXPECT_EQ(res.metrics.pngs, pngs);
+  for (std::int64_t k = 0; k < cfg.frames; k += cfg.png_every) {
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(k));
+    const auto img = render_io::read_png((dir_ / "live" / name).string());
+    EXPECT_EQ(img.width, cfg.width);
+  }
+  EXPECT_TRUE(fs::exists(res.summary_path));
+  EXPECT_TRUE(fs::exists(res.log_path));
+  EXPECT_GT(res.metrics.link.frames, 1000u);  // 1 kHz for > 2 s
+  EXPECT_EQ(res.metrics.link.errors(), 0u);
+  EXPECT_EQ(res.metrics.link.lost, 0u);
+  // the pedal: live frames while 'f' was held, the last frame (0.6 s after pedal up) held
+  int live = 0;
+  for (const auto& f : res.log.frames) live += f.fluoro ? 1 : 0;
+  EXPECT_GT(live, 0);
+  EXPECT_FALSE(res.log.frames.back().fluoro);
+  EXPECT_GT(res.metrics.fluoro_time_s, 0.0);
+}
+
+TEST_F(SessionE2E, TargetsAreTheInjectedMotion) {
+  const auto& steps = run_->res.log.steps;
+  ASSERT_GT(steps.size(), 10u);
+  const double initial = nav::Settings{}.initial_inserted_m;
+  // the last target is the script's total: one count of resolution either way
+  const double count_m = run_->cal.insertion.scale * 1e-3, count_rad = run_->cal.twist.scale;
+  EXPECT_NEAR(steps.back().target_inserted_m - initial, kPushMm * 1e-3, 1.01 * count_m);
+  EXPECT_NEAR(steps.back().target_twist_rad, kTwistRad, 1.01 * count_rad);
+  // targets never go backwards during a pure push
+  for (std::size_t i = 1; i < steps.size(); ++i) EXPECT_GE(steps[i].target_inserted_m, steps[i - 1].target_inserted_m);
+}
+
+TEST_F(SessionE2E, TipMovesAsTheDirectEngineSays) {
+  const auto& steps = run_->res.log.steps;
+  auto scene = load_scene(run_->cfg.scene);
+  nav::Engine e(scene, builtin_catheter("straight", run_->cfg.catheter_length_m), nav::Settings{});
+  const rod::Vec3 tip0 = e.reset().tip_W;
+  // the same increments straight into an engine: the same tip, bit for bit, at every step
+  for (const auto& s : steps) {
+    const auto& rep = e.set_target(s.target_inserted_m, s.target_twist_rad);
+    ASSERT_EQ(rep.tip_W, s.tip_W) << "step " << s.step;
+  }
+  // and the tip advanced along the tube axis by the pushed length
+  const rod::Vec3 d = steps.back().tip_W - tip0;
+  const double pushed = steps.back().target_inserted_m - nav::Settings{}.initial_inserted_m;
+  const rod::Vec3 axis = scene->access.dir_W;
+  EXPECT_NEAR(d.dot(axis), pushed, 1e-6);
+  EXPECT_LT((d - d.dot(axis) * axis).norm(), 1e-6);
+  EXPECT_EQ(run_->res.metrics.tip_vessel, scene->tree.vessel(0).name);
+}
+
+TEST_F(SessionE2E, ReplayIsBitExactAndFramesAreIdentical) {
+  SessionConfig cfg;
+  cfg.out_dir = (dir_ / "replay").string();
+  cfg.png_every = run_->cfg.png_every;
+  cfg.catheter_length_m = run_->cfg.catheter_length_m;
+  cfg.fluoro = run_->cfg.fluoro;
+  const SessionLog log = read_log(run_->res.log_path);
+  const SessionResult rep = run_replay(log, cfg);
+  EXPECT_TRUE(rep.replay_matched) << "first mismatch at step " << rep.replay_first_mismatch;
+  EXPECT_EQ(rep.log.trajectory_hash, run_->res.log.trajectory_hash);
+  EXPECT_EQ(rep.metrics.steps, run_->res.metrics.steps);
+  // the frames: same pixels (same snapshots, same pedals, same noise seed)
+  for (const char* name : {"frame_00000.png", "frame_00015.png", "frame_00030.png"}) {
+    const auto a = render_io::read_png((dir_ / "live" / name).string());
+    const auto b = render_io::read_png((dir_ / "replay" / name).string());
+    ASSERT_EQ(a.width, b.width);
+    EXPECT_TRUE(a.rgba == b.rgba) << name;
+  }
+}
+
+TEST_F(SessionE2E, ReplayDetectsATamperedLog) {
+  SessionLog log = read_log(run_->res.log_path);
+  // one target one ulp further: the trajectory (and so the hash) must differ
+  auto& s = log.steps[log.steps.size() / 2];
+  s.target_inserted_m = std::nextafter(s.target_inserted_m, 1.0);
+  SessionConfig cfg;
+  cfg.catheter_length_m = run_->cfg.catheter_length_m;
+  cfg.png_every = 0;
+  const SessionResult rep = run_replay(log, cfg);
+  EXPECT_FALSE(rep.replay_matched);
+}
+
+TEST(SessionConfigTest, BadFieldsAreNamed) {
+  SessionConfig c;
+  c.frame_hz = 0;
+  EXPECT_THROW(validate(c), std::invalid_argument);
+  c = SessionConfig{};
+  c.catheters = {"nope"};
+  try {
+    validate(c);
+    ADD_FAILURE();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("nope"), std::string::npos);
+  }
+  EXPECT_THROW(load_scene("builtin:no_such_scene"), std::exception);
+}
+
+}  // namespace
+}  // namespace cathlab::session
