@@ -9,6 +9,7 @@ int render_demo_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int run_main(int argc, char** argv);
+int sim_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -17,6 +18,7 @@ const Command* commands() {
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"run", "the trainer: rig (or simulated rig) -> navigation -> fluoroscope (window or headless)", run_main},
+      {"sim", "run a move script on a catheter in a scene, report every step", sim_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
