@@ -4,7 +4,6 @@
 #include <gtest/gtest.h>
 
 #include "cathlab/nav/engine.hpp"
-#include "cathlab/session/catheters.hpp"
 #include "cathlab/session/session.hpp"
 #include "cathlab/vessel/builtin.hpp"
 
@@ -38,7 +37,7 @@ TEST(Adapt, AnatomyFollowsTheTreeInRenderFrame) {
 
 TEST(Adapt, PoseIsTheActiveNodesWithTheTipLast) {
   const auto scene = load_scene("builtin:straight_tube");
-  nav::Engine e(scene, builtin_catheter("straight", 0.3), nav::Settings{});
+  nav::Engine e(scene, load_catheter("straight", 0.3), nav::Settings{});
   e.reset(0.05, 0.0);
   render::CatheterPose pose;
   to_pose(e, pose);
@@ -56,13 +55,15 @@ TEST(Adapt, CArmFromScene) {
   render::validate(c);
 }
 
-TEST(Catheters, AllBuiltinsValidateAndUnknownNamesAreListed) {
-  for (const auto& n : catheter_names()) EXPECT_EQ(nav::validate_catheter(builtin_catheter(n)), "") << n;
+TEST(Catheters, LibraryNamesLoadAndUnknownNamesListTheLibrary) {
+  EXPECT_EQ(load_catheter("vertebral").name, "vertebral");
+  EXPECT_DOUBLE_EQ(load_catheter("straight", 0.4).length_m, 0.4);
   try {
-    builtin_catheter("simmons");
+    load_catheter("no_such_catheter");
     ADD_FAILURE();
   } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("cobra"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("no_such_catheter"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("cobra_c2"), std::string::npos) << e.what();
   }
 }
 

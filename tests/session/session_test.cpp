@@ -15,7 +15,6 @@
 #include "cathlab/render_io/png.hpp"
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/sim_rig.hpp"
-#include "cathlab/session/catheters.hpp"
 
 namespace cathlab::session {
 namespace {
@@ -42,7 +41,7 @@ struct LiveRun {
 LiveRun live_run(const std::string& out_dir) {
   LiveRun r;
   r.cfg.scene = "builtin:straight_tube";
-  r.cfg.catheters = {"straight", "angled"};
+  r.cfg.catheters = {"straight", "vertebral"};
   r.cfg.catheter_length_m = 0.4;
   r.cfg.width = r.cfg.height = 96;
   r.cfg.fluoro.noise_seed = 7;
@@ -122,7 +121,7 @@ TEST_F(SessionE2E, TargetsAreTheInjectedMotion) {
 TEST_F(SessionE2E, TipMovesAsTheDirectEngineSays) {
   const auto& steps = run_->res.log.steps;
   auto scene = load_scene(run_->cfg.scene);
-  nav::Engine e(scene, builtin_catheter("straight", run_->cfg.catheter_length_m), nav::Settings{});
+  nav::Engine e(scene, load_catheter("straight", run_->cfg.catheter_length_m), nav::Settings{});
   const rod::Vec3 tip0 = e.reset().tip_W;
   // the same increments straight into an engine: the same tip, bit for bit, at every step
   for (const auto& s : steps) {
@@ -160,9 +159,10 @@ TEST_F(SessionE2E, ReplayIsBitExactAndFramesAreIdentical) {
 
 TEST_F(SessionE2E, ReplayDetectsATamperedLog) {
   SessionLog log = read_log(run_->res.log_path);
-  // one target one ulp further: the trajectory (and so the hash) must differ
+  // one target 1 nm further (a 1-ulp change can round away in the sheath arithmetic): the
+  // trajectory, and so the hash, must differ
   auto& s = log.steps[log.steps.size() / 2];
-  s.target_inserted_m = std::nextafter(s.target_inserted_m, 1.0);
+  s.target_inserted_m += 1e-9;
   SessionConfig cfg;
   cfg.catheter_length_m = run_->cfg.catheter_length_m;
   cfg.png_every = 0;

@@ -1,9 +1,15 @@
 // session — the live loop, the replay and the summary (design note in the header).
 #include "cathlab/session/session.hpp"
 
+#include <sys/resource.h>
+#include <unistd.h>
+
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
+#include <cstdlib>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,7 +25,7 @@
 #include "cathlab/render_io/png.hpp"
 #include "cathlab/rig/rig_state.hpp"
 #include "cathlab/session/adapt.hpp"
-#include "cathlab/session/catheters.hpp"
+#include "cathlab/navio/catheter_json.hpp"
 #include "cathlab/session/latest.hpp"
 #include "cathlab/vesselio/scene_json.hpp"
 
@@ -50,7 +56,7 @@ class Sim {
   Sim(std::shared_ptr<const vessel::Scene> scene, const std::vector<std::string>& catheters, double length_m,
       const nav::Settings& settings)
       : scene_(std::move(scene)), settings_(settings) {
-    for (const auto& name : catheters) defs_.push_back(builtin_catheter(name, length_m));
+    for (const auto& spec : catheters) defs_.push_back(load_catheter(spec, length_m));
     build(0);
   }
 
@@ -84,6 +90,62 @@ class Sim {
   std::unique_ptr<nav::Engine> engine_;
   int current_ = -1;
   std::uint64_t hash_ = kFnvOffset;
+};
+
+// PNG files written on their own thread, so disk and compression never hold up the frame loop;
+// at most kDepth frames wait (then the loop waits: a headless run must not drop frames)
+class PngWriter {
+ public:
+  PngWriter() : thread_([this] { run(); }) {}
+  ~PngWriter() {
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+  void push(std::string path, const render::Image& img) {
+    std::unique_lock<std::mutex> lk(m_);
+    cv_.wait(lk, [&] { return q_.size() < kDepth; });
+    q_.push_back({std::move(path), img});
+    cv_.notify_all();
+  }
+  std::string error() {
+    std::lock_guard<std::mutex> lk(m_);
+    return error_;
+  }
+
+ private:
+  static constexpr std::size_t kDepth = 32;
+  void run() {
+    // below the link reader and the solver: PNG compression is the heaviest work in a headless
+    // run and must not starve the rig's reader (the device drops frames when nobody reads)
+    setpriority(PRIO_PROCESS, static_cast<id_t>(::gettid()), 10);
+    for (;;) {
+      std::pair<std::string, render::Image> job;
+      {
+        std::unique_lock<std::mutex> lk(m_);
+        cv_.wait(lk, [&] { return stop_ || !q_.empty(); });
+        if (q_.empty()) return;
+        job = std::move(q_.front());
+        q_.pop_front();
+      }
+      cv_.notify_all();
+      try {
+        render_io::write_png(job.first, job.second);
+      } catch (const std::exception& e) {
+        std::lock_guard<std::mutex> lk(m_);
+        if (error_.empty()) error_ = e.what();
+      }
+    }
+  }
+  std::mutex m_;
+  std::condition_variable cv_;
+  std::deque<std::pair<std::string, render::Image>> q_;
+  bool stop_ = false;
+  std::string error_;
+  std::thread thread_;
 };
 
 // the frame side: C-arm, pedals, roadmap, the fluoroscope, PNG output and the frame log
@@ -120,10 +182,10 @@ class Viewer {
   }
 
   // the frame record for this tick from the snapshot
-  FrameRecord record(std::int64_t k, const Snapshot& s) const {
+  FrameRecord record(std::int64_t k, double t_s, const Snapshot& s) const {
     FrameRecord r;
     r.frame = k;
-    r.t_s = static_cast<double>(k) / cfg_.frame_hz;
+    r.t_s = t_s;
     r.step = s.step;
     r.fluoro = cfg_.always_fluoro || key_fluoro_ || (s.inputs & cathlab_rig_InputBit_INPUT_PEDAL_FLUORO);
     r.inject = key_inject_ || (s.inputs & cathlab_rig_InputBit_INPUT_PEDAL_CONTRAST);
@@ -151,7 +213,8 @@ class Viewer {
     if (!cfg_.out_dir.empty() && cfg_.png_every > 0 && r.frame % cfg_.png_every == 0) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(r.frame));
-      render_io::write_png((std::filesystem::path(cfg_.out_dir) / name).string(), fluoro_.image());
+      if (!writer_) writer_ = std::make_unique<PngWriter>();
+      writer_->push((std::filesystem::path(cfg_.out_dir) / name).string(), fluoro_.image());
       ++pngs_;
     }
     return ms;
@@ -161,8 +224,16 @@ class Viewer {
   const render::Fluoroscope& fluoroscope() const { return fluoro_; }
   const render::Anatomy& anatomy() const { return anatomy_; }
   std::int64_t pngs() const { return pngs_; }
+  // waits for the PNG files; throws if one could not be written
+  void flush() {
+    if (!writer_) return;
+    const std::string err = writer_->error();
+    writer_.reset();
+    if (!err.empty()) throw std::runtime_error(err);
+  }
 
  private:
+  std::unique_ptr<PngWriter> writer_;
   const SessionConfig& cfg_;
   render::Anatomy anatomy_;
   render::Fluoroscope fluoro_;
@@ -241,10 +312,38 @@ void finish(SessionResult& res, const SessionConfig& cfg, const Tally& t, Sim& s
 
 }  // namespace
 
+render::FluoroParams default_fluoro() {
+  render::FluoroParams p;
+  p.contrast.injection_rate_m3_s = 15e-6;
+  p.contrast.bolus_volume_m3 = 20e-6;
+  return p;
+}
+
+std::string default_scene() {
+  if (const char* e = std::getenv("CATHLAB_SCENE")) return e;
+  return std::string(CATHLAB_DATA_DIR) + "/scenes/arch_long_sheath.json";
+}
+
+nav::CatheterDef load_catheter(const std::string& spec, double length_m) {
+  nav::CatheterDef def;
+  try {
+    def = navio::load_catheter(spec);
+  } catch (const std::exception& e) {
+    std::string known;
+    for (const auto& n : navio::catheter_names()) known += " " + n;
+    throw std::invalid_argument(std::string("catheter '") + spec + "': " + e.what() + " (library:" + known + ")");
+  }
+  if (length_m > 0.0) def.length_m = length_m;
+  const std::string err = nav::validate_catheter(def);
+  if (!err.empty()) throw std::invalid_argument("catheter '" + spec + "': " + err);
+  return def;
+}
+
 void validate(const SessionConfig& c) {
   if (c.catheters.empty()) throw std::invalid_argument("catheters: at least one catheter");
-  for (const auto& n : c.catheters) builtin_catheter(n);  // throws naming the unknown one
-  if (!(c.catheter_length_m > 0.05 && c.catheter_length_m < 3.0)) throw std::invalid_argument("catheter_length_m: must be in (0.05, 3) m");
+  for (const auto& n : c.catheters) load_catheter(n, c.catheter_length_m);  // throws naming the unknown one
+  if (!(c.catheter_length_m == 0.0 || (c.catheter_length_m > 0.05 && c.catheter_length_m < 3.0)))
+    throw std::invalid_argument("catheter_length_m: 0 (the file's) or in (0.05, 3) m");
   if (!(c.physics_hz > 0 && c.physics_hz <= 100000)) throw std::invalid_argument("physics_hz: must be in (0, 1e5]");
   if (!(c.frame_hz > 0 && c.frame_hz <= 240)) throw std::invalid_argument("frame_hz: must be in (0, 240]");
   if (c.width < 16 || c.height < 16 || c.width > 4096 || c.height > 4096) throw std::invalid_argument("width/height: 16..4096 px");
@@ -381,8 +480,18 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   const auto t0 = Clock::now();
   std::int64_t last_arrival = 0;
   Snapshot empty;
+  // frames on the wall clock: the next tick after the last frame; a late frame is not caught up
+  // by a burst (a monitor shows the newest picture, it does not queue old ones)
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / cfg.frame_hz));
+  auto tick = t0;
   for (std::int64_t k = 0; cfg.frames == 0 || k < cfg.frames; ++k) {
-    if (cfg.pace_frames) std::this_thread::sleep_until(t0 + std::chrono::duration<double>(static_cast<double>(k) / cfg.frame_hz));
+    double t_s = static_cast<double>(k) / cfg.frame_hz;
+    if (cfg.pace_frames) {
+      std::this_thread::sleep_until(tick);
+      const auto now = Clock::now();
+      tick = std::max(tick + period, now);
+      t_s = std::max(k > 0 ? res.log.frames.back().t_s : 0.0, std::chrono::duration<double>(now - t0).count());
+    }
     bool quit = false;
     if (fe) {
       for (const UserInput& in : fe->poll()) {
@@ -399,7 +508,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
     viewer.advance_arm(1.0 / cfg.frame_hz);
     latest.take();
     const Snapshot& snap = latest.front().step >= 0 ? latest.front() : empty;
-    FrameRecord fr = viewer.record(k, snap);
+    FrameRecord fr = viewer.record(k, t_s, snap);
     if (snap.step < 0) fr.link = hud_link(link.state(), cfg.simulated_rig);
     tally.render_ms.push_back(
         viewer.frame(fr, snap.step >= 0 ? &snap.pose : nullptr, snap.inserted_m, snap.max_wall_force_n));
@@ -414,6 +523,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   running.store(false, std::memory_order_release);
   physics.join();
   link.stop();
+  viewer.flush();
   // frames logged before a snapshot of their step existed cannot be: steps only grow
   res.metrics.have_link = true;
   res.metrics.link = link.stats();
@@ -460,6 +570,7 @@ SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg_in) {
     tally.render_ms.push_back(viewer.frame(fr, pose, snap.inserted_m, snap.max_wall_force_n));
   }
   while (next < log.steps.size()) run_step();
+  viewer.flush();
   finish(res, cfg, tally, sim, viewer, ms_since(t0) * 1e-3, true);
   if (res.log.trajectory_hash != log.trajectory_hash) res.replay_matched = false;
   return res;
@@ -499,16 +610,20 @@ std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay
 }
 
 const char* demo_script() {
-  // <duration_s> <insertion_mm_per_s> <twist_deg_per_s> [pedals]: up the iliac and the aorta
-  // under fluoroscopy, a pause, a contrast run from the arch, watch the washout, pull back a little
-  return "# femoral access -> descending aorta -> arch\n"
+  // <duration_s> <insertion_mm_per_s> <twist_deg_per_s> [pedals]; with the vertebral catheter
+  // from the long sheath (inserted 20 mm at the start): up the descending aorta to the arch top
+  // (+216 mm), an aortogram from there, on into the left subclavian (+34 mm), a selective run,
+  // then the pedal comes up (last image hold)
+  return "# long sheath in the abdominal aorta -> descending aorta -> arch -> left subclavian\n"
          "1.0 0 0 f\n"
-         "10.0 40 0 f\n"
-         "3.0 25 20 f\n"
-         "1.0 0 0 f\n"
-         "1.5 0 0 fc\n"
-         "3.0 0 0 f\n"
-         "2.0 -20 0 f\n"
+         "9.0 24 0 f\n"
+         "0.8 0 0 f\n"
+         "1.4 0 0 fc\n"
+         "2.6 0 0 f\n"
+         "1.7 20 0 f\n"
+         "0.8 0 0 f\n"
+         "1.2 0 0 fc\n"
+         "2.5 0 0 f\n"
          "1.0 0 0 -\n";
 }
 

@@ -35,17 +35,28 @@
 
 namespace cathlab::session {
 
+// data/scenes/arch_long_sheath.json in the source tree: the type I arch with a long femoral sheath
+// parked in the abdominal aorta (the builtin's femoral access stalls the engine near the
+// bifurcation today, see docs/app.md); $CATHLAB_SCENE overrides it
+std::string default_scene();
+
+// render's defaults with an aortic flush injection: 15 mL/s (middle of the 10-20 mL/s boluses of
+// Froelich et al. 1992, REFERENCES 5.2), 20 mL per press (our choice, ~1.3 s); render's default
+// (7.2 mL/s, a CCA run) barely shows in a 24 mm aorta (c_mix ~ 0.05)
+render::FluoroParams default_fluoro();
+
 struct SessionConfig {
-  std::string scene = "builtin:aortic_arch_I";     // file or builtin:NAME
-  std::vector<std::string> catheters = {"angled", "cobra", "straight"};  // the first is loaded
-  double catheter_length_m = 1.0;
+  std::string scene = default_scene();  // file or builtin:NAME
+  // catheter library names or files (host/navio, data/catheters/*.json); the first is loaded
+  std::vector<std::string> catheters = {"vertebral", "cobra_c2", "straight"};
+  double catheter_length_m = 0.0;  // [m] 0: each file's length
   nav::Settings nav;
   double physics_hz = 250.0;    // at most this many engine calls per second (the solver costs about
                                 // the same per call for a small increment as for 1 mm, so fewer,
                                 // larger calls keep up with faster pushes)
   double frame_hz = 15.0;       // fluoroscopy pulse rate
   int width = 512, height = 512;
-  render::FluoroParams fluoro;
+  render::FluoroParams fluoro = default_fluoro();
   bool simulated_rig = true;    // HUD says SIM instead of LINK
   bool always_fluoro = false;   // x-ray on without a pedal (scripts without pedal bits)
   std::int64_t frames = 0;      // stop after this many frames (0: until quit)
@@ -102,6 +113,10 @@ struct SessionResult {
   bool replay_matched = true;           // replay: every step's tip and the trajectory hash equal
   std::int64_t replay_first_mismatch = -1;
 };
+
+// a catheter by library name or file, its length overridden if length_m > 0; throws
+// std::invalid_argument naming the catheter and listing the library
+nav::CatheterDef load_catheter(const std::string& spec, double length_m = 0.0);
 
 // loads the scene named in the config (throws vessel::Error / std::runtime_error naming it)
 std::shared_ptr<const vessel::Scene> load_scene(const std::string& spec);
