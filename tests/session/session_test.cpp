@@ -9,6 +9,9 @@
 #include <numbers>
 #include <unistd.h>
 
+#include <chrono>
+#include <thread>
+
 #include <gtest/gtest.h>
 
 #include "cathlab/nav/engine.hpp"
@@ -183,6 +186,61 @@ TEST(SessionConfigTest, BadFieldsAreNamed) {
     EXPECT_NE(std::string(e.what()).find("nope"), std::string::npos);
   }
   EXPECT_THROW(load_scene("builtin:no_such_scene"), std::exception);
+}
+
+}  // namespace
+}  // namespace cathlab::session
+
+namespace cathlab::session {
+namespace {
+
+namespace fs = std::filesystem;
+
+// the rig is unplugged (and power-cycled) mid-push: the HUD shows the link lost, the catheter
+// holds, and when the rig is back the motion continues from the held state without a jump
+TEST(SessionLink, UnplugHoldsAndReconnectsWithoutAJump) {
+  SessionConfig cfg;
+  cfg.scene = "builtin:straight_tube";
+  cfg.catheters = {"straight"};
+  cfg.catheter_length_m = 0.4;
+  cfg.width = cfg.height = 64;
+  cfg.png_every = 0;
+  rig::SimRigConfig sc;
+  // the replugged rig comes back on a new pty: the host opens a symlink that follows it
+  sc.symlink = (fs::temp_directory_path() / ("cathlab_session_rig_" + std::to_string(::getpid()))).string();
+  rig::SimRig sim(sc);
+  const auto cal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+  // 10 mm/s for 2.5 s; the unplug (0.5 s) takes ~5 mm of it with it
+  auto motion = std::make_shared<rig::ScriptMotion>(rig::parse_motion_script("0.2 0 0 f\n2.5 10 0 f\n0.3 0 0 f\n"),
+                                                    cal.insertion.scale, cal.twist.scale);
+  cfg.frames = static_cast<std::int64_t>((motion->duration_s() + 1.0) * cfg.frame_hz);
+  sim.set_motion(motion);
+  sim.start();
+  rig::LinkConfig lc;
+  lc.open = rig::port_opener({sim.port_path(), rig::PortKind::kPosix});
+  rig::Link link(lc);
+  std::thread pull([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+    sim.unplug(500, true);
+  });
+  const SessionResult res = run_live(cfg, link, cal);
+  pull.join();
+  sim.stop();
+  int lost_frames = 0;
+  for (const auto& f : res.log.frames) lost_frames += f.link == render::LinkStatus::kLost ? 1 : 0;
+  EXPECT_GT(lost_frames, 0) << "the HUD never showed the link down";
+  EXPECT_GE(res.metrics.link.connects, 2u);
+  // never a jump: 10 mm/s and steps at least every few ms; a re-zero that failed would jump by
+  // the counts the device lost at its power cycle (~all of the push so far, >= 5 mm)
+  const auto& st = res.log.steps;
+  double max_jump = 0.0;
+  for (std::size_t i = 1; i < st.size(); ++i)
+    max_jump = std::max(max_jump, std::abs(st[i].target_inserted_m - st[i - 1].target_inserted_m));
+  EXPECT_LT(max_jump, 1.5e-3);
+  // the push went on after the reconnect, short of the full 25 mm by what happened while away
+  const double pushed = st.back().target_inserted_m - nav::Settings{}.initial_inserted_m;
+  EXPECT_GT(pushed, 10e-3);
+  EXPECT_LT(pushed, 25e-3 - 2e-3);
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // cathlab run — the trainer: the rig (or the built-in simulated rig) drives the navigation
 // engine in real time, the fluoroscope shows it in a window, or headless as PNG frames plus a
 // JSON summary and a session log that replays exactly (cathlab_session does the work).
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
 #include <cstdio>
@@ -204,6 +206,9 @@ int run_main(int argc, char** argv) {
     rig::PortSpec spec;
     if (port.empty()) {
       rig::SimRigConfig sc;
+      // a symlink that follows the pty across simulated unplugs (cathlab rig simulate can't reach
+      // this one, but a fault injected in-process would)
+      sc.symlink = "/tmp/cathlab-run-rig-" + std::to_string(::getpid());
       sim = std::make_unique<rig::SimRig>(sc);
       const rig::Calibration nominal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
       const auto segments = script_path.empty() ? rig::parse_motion_script(session::demo_script(), "builtin demo script")
