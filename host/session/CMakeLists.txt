@@ -6,4 +6,3 @@ target_include_directories(cathlab_session PUBLIC include)
 target_link_libraries(cathlab_session PUBLIC cathlab_nav cathlab_render cathlab_rig
                       PRIVATE cathlab_render_io cathlab_vesselio cathlab_navio nlohmann_json::nlohmann_json)
 cathlab_warnings(cathlab_session)
-target_compile_definitions(cathlab_session PRIVATE CATHLAB_DATA_DIR="${PROJECT_SOURCE_DIR}/data")

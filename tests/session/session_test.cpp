@@ -230,13 +230,19 @@ TEST(SessionLink, UnplugHoldsAndReconnectsWithoutAJump) {
   for (const auto& f : res.log.frames) lost_frames += f.link == render::LinkStatus::kLost ? 1 : 0;
   EXPECT_GT(lost_frames, 0) << "the HUD never showed the link down";
   EXPECT_GE(res.metrics.link.connects, 2u);
-  // never a jump: 10 mm/s and steps at least every few ms; a re-zero that failed would jump by
-  // the counts the device lost at its power cycle (~all of the push so far, >= 5 mm)
+  // never a jump: the power-cycled device restarts its counters at 0, so a missed re-zero would
+  // step the target back by the whole push so far (>= 6 mm), and applying the motion made while
+  // away would step it forward by >= 5 mm (0.5 s at 10 mm/s). Normal steps cover the motion
+  // since the last solve: <= 2.3 mm seen under load (a 230 ms solve gap), hence the 4 mm bound.
   const auto& st = res.log.steps;
-  double max_jump = 0.0;
-  for (std::size_t i = 1; i < st.size(); ++i)
-    max_jump = std::max(max_jump, std::abs(st[i].target_inserted_m - st[i - 1].target_inserted_m));
-  EXPECT_LT(max_jump, 1.5e-3);
+  double max_forward = 0.0, max_back = 0.0;
+  for (std::size_t i = 1; i < st.size(); ++i) {
+    const double d = st[i].target_inserted_m - st[i - 1].target_inserted_m;
+    max_forward = std::max(max_forward, d);
+    max_back = std::max(max_back, -d);
+  }
+  EXPECT_EQ(max_back, 0.0);
+  EXPECT_LT(max_forward, 4e-3);
   // the push went on after the reconnect, short of the full 25 mm by what happened while away
   const double pushed = st.back().target_inserted_m - nav::Settings{}.initial_inserted_m;
   EXPECT_GT(pushed, 10e-3);

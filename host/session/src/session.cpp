@@ -319,11 +319,6 @@ render::FluoroParams default_fluoro() {
   return p;
 }
 
-std::string default_scene() {
-  if (const char* e = std::getenv("CATHLAB_SCENE")) return e;
-  return std::string(CATHLAB_DATA_DIR) + "/scenes/arch_long_sheath.json";
-}
-
 nav::CatheterDef load_catheter(const std::string& spec, double length_m) {
   nav::CatheterDef def;
   try {
@@ -610,17 +605,17 @@ std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay
 }
 
 const char* demo_script() {
-  // <duration_s> <insertion_mm_per_s> <twist_deg_per_s> [pedals]; with the vertebral catheter
-  // from the long sheath (inserted 20 mm at the start): up the descending aorta to the arch top
-  // (+216 mm), an aortogram from there, on into the left subclavian (+34 mm), a selective run,
-  // then the pedal comes up (last image hold)
-  return "# long sheath in the abdominal aorta -> descending aorta -> arch -> left subclavian\n"
+  // <duration_s> <insertion_mm_per_s> <twist_deg_per_s> [pedals]; the Berenstein from the right
+  // femoral sheath (20 mm out at the start): up the iliac and the aorta at 30 mm/s to the arch
+  // top (500 mm inserted), an aortogram from there, on into the left subclavian (+40 mm), a
+  // selective run, then the pedal comes up (last image hold)
+  return "# right femoral -> iliac -> aorta -> arch -> left subclavian\n"
          "1.0 0 0 f\n"
-         "9.0 24 0 f\n"
+         "16.0 30 0 f\n"
          "0.8 0 0 f\n"
          "1.4 0 0 fc\n"
          "2.6 0 0 f\n"
-         "1.7 20 0 f\n"
+         "2.0 20 0 f\n"
          "0.8 0 0 f\n"
          "1.2 0 0 fc\n"
          "2.5 0 0 f\n"

@@ -35,20 +35,15 @@
 
 namespace cathlab::session {
 
-// data/scenes/arch_long_sheath.json in the source tree: the type I arch with a long femoral sheath
-// parked in the abdominal aorta (the builtin's femoral access stalls the engine near the
-// bifurcation today, see docs/app.md); $CATHLAB_SCENE overrides it
-std::string default_scene();
-
 // render's defaults with an aortic flush injection: 15 mL/s (middle of the 10-20 mL/s boluses of
 // Froelich et al. 1992, REFERENCES 5.2), 20 mL per press (our choice, ~1.3 s); render's default
 // (7.2 mL/s, a CCA run) barely shows in a 24 mm aorta (c_mix ~ 0.05)
 render::FluoroParams default_fluoro();
 
 struct SessionConfig {
-  std::string scene = default_scene();  // file or builtin:NAME
+  std::string scene = "builtin:aortic_arch_I";  // file or builtin:NAME (right femoral access)
   // catheter library names or files (host/navio, data/catheters/*.json); the first is loaded
-  std::vector<std::string> catheters = {"vertebral", "cobra_c2", "straight"};
+  std::vector<std::string> catheters = {"berenstein", "cobra_c2", "vertebral", "straight"};
   double catheter_length_m = 0.0;  // [m] 0: each file's length
   nav::Settings nav;
   double physics_hz = 250.0;    // at most this many engine calls per second (the solver costs about
@@ -132,8 +127,9 @@ SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg);
 // the summary as JSON text
 std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay);
 
-// the built-in manipulation of the default demo: femoral access up the aorta into the arch
-// under fluoroscopy, a contrast run, and a pull-back (lines of rig::parse_motion_script)
+// the built-in manipulation of the default demo: right femoral access up the iliac and the aorta
+// into the arch and the left subclavian under fluoroscopy, with two contrast runs (lines of
+// rig::parse_motion_script)
 const char* demo_script();
 
 }  // namespace cathlab::session
