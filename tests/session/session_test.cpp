@@ -251,3 +251,58 @@ TEST(SessionLink, UnplugHoldsAndReconnectsWithoutAJump) {
 
 }  // namespace
 }  // namespace cathlab::session
+
+namespace cathlab::session {
+namespace {
+
+// keys from a front end: next catheter at frame 6, reset at frame 20. The engine is rebuilt /
+// reset on the physics thread, the log says so, and the whole thing replays bit for bit.
+TEST(SessionKeys, CatheterChangeAndResetAreLoggedAndReplay) {
+  SessionConfig cfg;
+  cfg.scene = "builtin:straight_tube";
+  cfg.catheters = {"straight", "vertebral"};
+  cfg.catheter_length_m = 0.3;
+  cfg.width = cfg.height = 64;
+  cfg.png_every = 0;
+  rig::SimRigConfig sc;
+  rig::SimRig sim(sc);
+  const auto cal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+  auto motion = std::make_shared<rig::ScriptMotion>(rig::parse_motion_script("0.2 0 0 f\n2.0 10 0 f\n"),
+                                                    cal.insertion.scale, cal.twist.scale);
+  cfg.frames = static_cast<std::int64_t>((motion->duration_s() + 0.6) * cfg.frame_hz);
+  sim.set_motion(motion);
+  sim.start();
+  rig::LinkConfig lc;
+  lc.open = rig::port_opener({sim.port_path(), rig::PortKind::kPosix});
+  rig::Link link(lc);
+  struct Keys final : FrontEnd {
+    int frame = 0;
+    void show(const render::Image&) override {}
+    std::vector<UserInput> poll() override {
+      ++frame;
+      if (frame == 6) return {{Command::kNextCatheter, true}};
+      if (frame == 20) return {{Command::kReset, true}};
+      return {};
+    }
+  } keys;
+  const SessionResult res = run_live(cfg, link, cal, &keys);
+  sim.stop();
+  const auto& st = res.log.steps;
+  ASSERT_FALSE(st.empty());
+  EXPECT_EQ(st.front().catheter, 0);
+  EXPECT_EQ(st.back().catheter, 1);
+  int resets = 0;
+  for (std::size_t i = 1; i < st.size(); ++i) {
+    if (!st[i].reset) continue;
+    ++resets;
+    // after a reset the catheter is back at the sheath: the rig's position there is the new zero
+    EXPECT_NEAR(st[i].target_inserted_m, nav::Settings{}.initial_inserted_m, 1e-3);
+  }
+  EXPECT_EQ(resets, 2);  // the change (a rebuild) and the reset
+  const SessionResult rep = run_replay(res.log, cfg);
+  EXPECT_TRUE(rep.replay_matched) << "first mismatch at step " << rep.replay_first_mismatch;
+  EXPECT_EQ(rep.log.trajectory_hash, res.log.trajectory_hash);
+}
+
+}  // namespace
+}  // namespace cathlab::session
