@@ -1,2 +1,2 @@
-cathlab_test(session_tests latest_test.cpp log_test.cpp adapt_test.cpp session_test.cpp
+cathlab_test(session_tests latest_test.cpp log_test.cpp adapt_test.cpp instructor_test.cpp session_test.cpp
   LIBS cathlab_session cathlab_render_io LABELS app)

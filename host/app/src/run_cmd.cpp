@@ -30,7 +30,7 @@ namespace {
 const char* kUsage =
     "usage: cathlab run [--scene FILE|builtin:NAME] [--catheter NAME[,NAME...]] [--port P | --simulated]\n"
     "                   [--script MOVES] [--calibration FILE] [--headless] [--frames N] [--out DIR]\n"
-    "                   [--size PX] [--fps HZ] [--every K] [--fluoro] [--replay LOG]\n"
+    "                   [--size PX] [--fps HZ] [--every K] [--fluoro] [--instructor] [--replay LOG]\n"
     "  --scene        vessel scene (default builtin:aortic_arch_I, right femoral access)\n"
     "  --catheter     catheter(s) by library name or file, the first loaded; N cycles\n"
     "                 (default berenstein,cobra_c2,vertebral,straight; data/catheters/)\n"
@@ -41,6 +41,7 @@ const char* kUsage =
     "  --frames N     stop after N frames (headless default: the script's length)\n"
     "  --out DIR      output directory (default out/run)\n"
     "  --fluoro       x-ray on without a pedal\n"
+    "  --instructor   second panel: 3D view of vessels and catheter (window and PNGs twice as wide)\n"
     "  --replay LOG   replay a session log (no rig, no clock): same trajectory bit for bit\n"
     "keys (window): F/Space fluoro, C contrast, R roadmap, arrows C-arm, =/- zoom, PgUp/PgDn table,\n"
     "               N next catheter, Backspace reset, W/S push/pull, Esc quit\n";
@@ -174,6 +175,7 @@ int run_main(int argc, char** argv) {
       else if (a == "--fps") cfg.frame_hz = number("a rate");
       else if (a == "--every") cfg.png_every = static_cast<int>(number("a count"));
       else if (a == "--fluoro") cfg.always_fluoro = true;
+      else if (a == "--instructor") cfg.instructor = true;
       else if (a == "--replay") replay_path = value("a session log");
       else if (a == "--help" || a == "-h") { std::printf("%s", kUsage); return 0; }
       else { std::fprintf(stderr, "run: unknown option '%s'\n%s", a.c_str(), kUsage); return 2; }
@@ -235,7 +237,7 @@ int run_main(int argc, char** argv) {
       Headless fe;
       r = session::run_live(cfg, link, cal, &fe);
     } else {
-      Window fe(cfg.width, cfg.height);
+      Window fe(cfg.instructor ? 2 * cfg.width : cfg.width, cfg.height);
       std::printf("run: window %dx%d on SDL driver '%s'\n", cfg.width, cfg.height, fe.driver().c_str());
       if (!frames_given) cfg.frames = 0;
       r = session::run_live(cfg, link, cal, &fe);

@@ -25,6 +25,7 @@
 #include "cathlab/render_io/png.hpp"
 #include "cathlab/rig/rig_state.hpp"
 #include "cathlab/session/adapt.hpp"
+#include "cathlab/session/instructor.hpp"
 #include "cathlab/navio/catheter_json.hpp"
 #include "cathlab/session/latest.hpp"
 #include "cathlab/vesselio/scene_json.hpp"
@@ -210,17 +211,18 @@ class Viewer {
     const auto t0 = Clock::now();
     fluoro_.render(in);
     const double ms = ms_since(t0);
+    if (cfg_.instructor) compose(r, pose);
     if (!cfg_.out_dir.empty() && cfg_.png_every > 0 && r.frame % cfg_.png_every == 0) {
       char name[32];
       std::snprintf(name, sizeof name, "frame_%05lld.png", static_cast<long long>(r.frame));
       if (!writer_) writer_ = std::make_unique<PngWriter>();
-      writer_->push((std::filesystem::path(cfg_.out_dir) / name).string(), fluoro_.image());
+      writer_->push((std::filesystem::path(cfg_.out_dir) / name).string(), image());
       ++pngs_;
     }
     return ms;
   }
 
-  const render::Image& image() const { return fluoro_.image(); }
+  const render::Image& image() const { return cfg_.instructor ? both_ : fluoro_.image(); }
   const render::Fluoroscope& fluoroscope() const { return fluoro_; }
   const render::Anatomy& anatomy() const { return anatomy_; }
   std::int64_t pngs() const { return pngs_; }
@@ -233,6 +235,23 @@ class Viewer {
   }
 
  private:
+  // fluoroscope | instructor view, side by side; the instructor looks from 45 degrees further
+  // round than the C-arm so the two views together give the depth, over the whole femoral route
+  void compose(const FrameRecord& r, const render::CatheterPose* pose) {
+    InstructorView v;
+    v.azimuth_rad = r.carm.lao_rad + 0.785;
+    v.centre_m = r.carm.isocentre_m - Eigen::Vector3d(0.0, 0.0, 0.15);  // down to show the iliacs
+    v.field_m = 0.7;
+    draw_instructor(instr_, cfg_.width, cfg_.height, anatomy_, pose, v);
+    const render::Image& f = fluoro_.image();
+    both_.resize(2 * cfg_.width, cfg_.height);
+    const std::size_t row = static_cast<std::size_t>(cfg_.width) * 4;
+    for (int y = 0; y < cfg_.height; ++y) {
+      std::copy_n(f.rgba.data() + y * row, row, both_.rgba.data() + 2 * y * row);
+      std::copy_n(instr_.rgba.data() + y * row, row, both_.rgba.data() + 2 * y * row + row);
+    }
+  }
+  render::Image instr_, both_;
   std::unique_ptr<PngWriter> writer_;
   const SessionConfig& cfg_;
   render::Anatomy anatomy_;

@@ -58,6 +58,7 @@ struct SessionConfig {
   bool pace_frames = true;      // frames at frame_hz on the wall clock; false: as fast as possible
   std::string out_dir;          // "" = no files; else frame_NNNNN.png, summary.json, session.log
   int png_every = 1;            // PNG of every n-th frame; 0 = none
+  bool instructor = false;      // a second panel on the right: 3D instructor view (instructor.hpp)
 };
 // throws std::invalid_argument naming the field
 void validate(const SessionConfig& c);
