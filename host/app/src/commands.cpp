@@ -8,6 +8,7 @@ int demo_main(int argc, char** argv);
 int render_demo_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
+int run_main(int argc, char** argv);
 int rod_main(int argc, char** argv);
 int sim_main(int argc, char** argv);
 int bench_nav_main(int argc, char** argv);
@@ -18,6 +19,7 @@ const Command* commands() {
       {"render-demo", "render a synthetic fluoroscopy session to PNG frames + JSON", render_demo_main},
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
+      {"run", "the trainer: rig (or simulated rig) -> navigation -> fluoroscope (window or headless)", run_main},
       {"rod", "solve a static rod problem from JSON (docs/rod.md)", rod_main},
       {"sim", "run a move script on a catheter in a scene, report every step", sim_main},
       {"bench-nav", "navigation stability map and speed/accuracy sweep (CSV + PNG)", bench_nav_main},
