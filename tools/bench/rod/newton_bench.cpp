@@ -28,15 +28,30 @@ void setup(int n, Variant v, RodModel& m, RodData& d) {
   d.force.back() = Vec3(0, -1, 0.5);
 }
 
+// this state is not a minimum (its Hessian is indefinite from node ~130 on), so, like the
+// solver, shift the diagonal by decades of (force_scale / L, torque_scale) until it factors;
+// without this factor() stops at the first bad pivot and solve() runs on a partial factor
+void find_shift(const RodModel& m, RodData& d, double& sp, double& sr) {
+  const int n = m.nnode() - 1;
+  assemble(m, d, 1.0, true);
+  for (double mu = 0.0; mu < 1e12; mu = (mu == 0.0) ? 1e-3 : mu * 10.0) {
+    sp = mu * m.force_scale / m.length;
+    sr = mu * m.torque_scale;
+    if (d.hess.factor(1, n, sp, sr)) return;
+  }
+}
+
 void BM_NewtonIteration(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const Variant v = static_cast<Variant>(state.range(1));
   RodModel m;
   RodData d;
   setup(n, v, m, d);
+  double sp = 0.0, sr = 0.0;
+  find_shift(m, d, sp, sr);
   for (auto _ : state) {
     const double e = assemble(m, d, 1.0, true);
-    const bool ok = d.hess.factor(1, n, 0.0, 0.0);
+    const bool ok = d.hess.factor(1, n, sp, sr);
     for (int i = 1; i <= n; ++i) d.rhs[i] = -d.grad[i];
     d.hess.solve(1, n, d.rhs, d.step);
     benchmark::DoNotOptimize(e);
@@ -62,9 +77,10 @@ void BM_FactorSolve(benchmark::State& state) {
   RodData d;
   const int n = static_cast<int>(state.range(0));
   setup(n, Variant::midpoint, m, d);
-  assemble(m, d, 1.0, true);
+  double sp = 0.0, sr = 0.0;
+  find_shift(m, d, sp, sr);
   for (auto _ : state) {
-    benchmark::DoNotOptimize(d.hess.factor(1, n, 0.0, 0.0));
+    benchmark::DoNotOptimize(d.hess.factor(1, n, sp, sr));
     d.hess.solve(1, n, d.grad, d.step);
     benchmark::DoNotOptimize(d.step[n].data());
   }

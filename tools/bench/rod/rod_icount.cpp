@@ -1,0 +1,88 @@
+// rod_icount — load-independent figures for the Newton iteration: runs `reps` iterations of
+// assemble + factor + solve on the helical bench state (same as newton_bench.cpp) and, with
+// --dump, prints energy, gradient and step with 17 digits so two builds can be diffed.
+// Count instructions with: valgrind --tool=callgrind --toggle-collect='*newton_reps*' rod_icount N V R
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+
+#include "cathlab/rod/solver.hpp"
+#include "scenes.hpp"
+
+namespace {
+
+using namespace cathlab::rod;
+
+void setup(int n, Variant v, RodModel& m, RodData& d) {
+  m = test::straight_rod(n, v, 1.0, 1.0, 4e6);
+  make_data(m, d);
+  Mat3 r = Mat3::Identity();
+  Vec3 p = Vec3::Zero();
+  const Vec3 kappa(0.3, 1.0, 0.5);
+  for (int i = 0; i <= n; ++i) {
+    d.pos[i] = p;
+    d.rot[i] = r;
+    const double l = m.elem[std::min(i, n - 1)].length;
+    p += r * Vec3(l * 1.001, 0, 0);
+    r = r * expmap(kappa * l);
+  }
+  d.force.back() = Vec3(0, -1, 0.5);
+}
+
+// this state is not a minimum (its Hessian is indefinite from node ~130 on), so, like the
+// solver, shift the diagonal by decades of (force_scale / L, torque_scale) until it factors;
+// without this factor() stops at the first bad pivot and solve() runs on a partial factor
+void find_shift(const RodModel& m, RodData& d, double& sp, double& sr) {
+  const int n = m.nnode() - 1;
+  assemble(m, d, 1.0, true);
+  for (double mu = 0.0; mu < 1e12; mu = (mu == 0.0) ? 1e-3 : mu * 10.0) {
+    sp = mu * m.force_scale / m.length;
+    sr = mu * m.torque_scale;
+    if (d.hess.factor(1, n, sp, sr)) return;
+  }
+}
+
+// kept out of line so callgrind can count just this
+__attribute__((noinline)) double newton_reps(const RodModel& m, RodData& d, int n, int reps, double sp, double sr) {
+  double e = 0.0;
+  for (int k = 0; k < reps; ++k) {
+    e = assemble(m, d, 1.0, true);
+    if (!d.hess.factor(1, n, sp, sr)) std::fprintf(stderr, "factor failed\n");
+    for (int i = 1; i <= n; ++i) d.rhs[i] = -d.grad[i];
+    d.hess.solve(1, n, d.rhs, d.step);
+  }
+  return e;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 4) {
+    std::fprintf(stderr, "usage: rod_icount N paper|leftlog|midpoint REPS [--dump]\n");
+    return 2;
+  }
+  const int n = std::atoi(argv[1]);
+  Variant v;
+  if (n < 2 || !parse_variant(argv[2], v)) {
+    std::fprintf(stderr, "rod_icount: bad N or variant\n");
+    return 2;
+  }
+  const int reps = std::atoi(argv[3]);
+  RodModel m;
+  RodData d;
+  setup(n, v, m, d);
+  double sp = 0.0, sr = 0.0;
+  find_shift(m, d, sp, sr);
+  std::fprintf(stderr, "shift %g %g\n", sp, sr);
+  const double e = newton_reps(m, d, n, reps, sp, sr);
+  if (argc > 4 && std::string(argv[4]) == "--dump") {
+    std::printf("energy %.17g\n", e);
+    for (int i = 1; i <= n; ++i) {
+      for (int k = 0; k < 6; ++k) std::printf("%.17g ", d.grad[i][k]);
+      for (int k = 0; k < 6; ++k) std::printf("%.17g ", d.step[i][k]);
+      for (int k = 0; k < 6; ++k) std::printf("%.17g ", d.hess.diag[i](k, k));
+      std::printf("\n");
+    }
+  }
+  return 0;
+}
