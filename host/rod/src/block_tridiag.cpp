@@ -47,6 +47,10 @@ inline bool chol6(Mat6& a) {
 }  // namespace
 
 bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
+  // hand-written fixed-size loops: Eigen's triangularView<Lower>().solveInPlace on a 6x6
+  // right-hand side goes through its dynamic trsm/gemm kernels (packing, ~3000 instructions
+  // per block); here the column solve and the Schur update are plain unrolled-able loops, and
+  // the update fills only the lower triangle that chol6 reads
   lu_active = false;
   for (int i = lo; i <= hi; ++i) {
     Mat6 s = diag[i];
@@ -55,11 +59,23 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
       s(k + 3, k + 3) += shift_rot;
     }
     if (i > lo) {
-      // C_i^T = L_{i-1}^{-1} off_{i-1}
+      // C_i^T = L_{i-1}^{-1} off_{i-1}, by forward substitution column by column
+      const Mat6& l = lfac[i - 1];
       Mat6 ct = off[i - 1];
-      lfac[i - 1].triangularView<Eigen::Lower>().solveInPlace(ct);
+      for (int c = 0; c < 6; ++c)
+        for (int r = 0; r < 6; ++r) {
+          double v = ct(r, c);
+          for (int k = 0; k < r; ++k) v -= l(r, k) * ct(k, c);
+          ct(r, c) = v / l(r, r);
+        }
       cfac[i] = ct.transpose();
-      s.noalias() -= cfac[i] * ct;
+      // S_i -= C_i C_i^T = ct^T ct, lower triangle only
+      for (int c = 0; c < 6; ++c)
+        for (int r = c; r < 6; ++r) {
+          double v = 0.0;
+          for (int k = 0; k < 6; ++k) v += ct(k, r) * ct(k, c);
+          s(r, c) -= v;
+        }
     }
     if (!chol6(s)) return false;
     lfac[i] = s;
@@ -101,14 +117,24 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
   for (int i = lo; i <= hi; ++i) {
     Vec6 r = b[i];
     if (i > lo) r.noalias() -= cfac[i] * x[i - 1];
-    lfac[i].triangularView<Eigen::Lower>().solveInPlace(r);
+    const Mat6& l = lfac[i];
+    for (int j = 0; j < 6; ++j) {
+      double v = r[j];
+      for (int k = 0; k < j; ++k) v -= l(j, k) * r[k];
+      r[j] = v / l(j, j);
+    }
     x[i] = r;
   }
   // backward: L^T x = z
   for (int i = hi; i >= lo; --i) {
     Vec6 r = x[i];
     if (i < hi) r.noalias() -= cfac[i + 1].transpose() * x[i + 1];
-    lfac[i].transpose().triangularView<Eigen::Upper>().solveInPlace(r);
+    const Mat6& l = lfac[i];
+    for (int j = 5; j >= 0; --j) {
+      double v = r[j];
+      for (int k = j + 1; k < 6; ++k) v -= l(k, j) * r[k];
+      r[j] = v / l(j, j);
+    }
     x[i] = r;
   }
 }
