@@ -24,23 +24,18 @@ void BlockTridiag::set_zero(int lo, int hi) {
 
 namespace {
 
-// in-place lower Cholesky of a 6x6; false on a non-positive or non-finite pivot
+// in-place lower Cholesky of a 6x6; false on a non-positive or non-finite pivot. Right-looking
+// on whole 6-columns (fixed size, so SSE2 pairs) with the upper part zeroed as it goes.
 inline bool chol6(Mat6& a) {
   for (int j = 0; j < 6; ++j) {
-    double d = a(j, j);
-    for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
+    const double d = a(j, j);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double ljj = std::sqrt(d);
-    a(j, j) = ljj;
-    const double inv = 1.0 / ljj;
-    for (int i = j + 1; i < 6; ++i) {
-      double s = a(i, j);
-      for (int k = 0; k < j; ++k) s -= a(i, k) * a(j, k);
-      a(i, j) = s * inv;
-    }
-  }
-  for (int j = 1; j < 6; ++j)
     for (int i = 0; i < j; ++i) a(i, j) = 0.0;
+    a.col(j) *= 1.0 / ljj;
+    a(j, j) = ljj;
+    for (int c = j + 1; c < 6; ++c) a.col(c) -= a(c, j) * a.col(j);
+  }
   return true;
 }
 
@@ -59,23 +54,16 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
       s(k + 3, k + 3) += shift_rot;
     }
     if (i > lo) {
-      // C_i^T = L_{i-1}^{-1} off_{i-1}, by forward substitution column by column
+      // C_i = off_{i-1}^T L_{i-1}^{-T}: column r of C_i is row r of L^{-1} off, so forward
+      // substitution runs on contiguous 6-vectors (columns of C_i)
       const Mat6& l = lfac[i - 1];
-      Mat6 ct = off[i - 1];
-      for (int c = 0; c < 6; ++c)
-        for (int r = 0; r < 6; ++r) {
-          double v = ct(r, c);
-          for (int k = 0; k < r; ++k) v -= l(r, k) * ct(k, c);
-          ct(r, c) = v / l(r, r);
-        }
-      cfac[i] = ct.transpose();
-      // S_i -= C_i C_i^T = ct^T ct, lower triangle only
-      for (int c = 0; c < 6; ++c)
-        for (int r = c; r < 6; ++r) {
-          double v = 0.0;
-          for (int k = 0; k < 6; ++k) v += ct(k, r) * ct(k, c);
-          s(r, c) -= v;
-        }
+      Mat6& c = cfac[i];
+      c = off[i - 1].transpose();
+      for (int r = 0; r < 6; ++r) {
+        for (int k = 0; k < r; ++k) c.col(r) -= l(r, k) * c.col(k);
+        c.col(r) /= l(r, r);
+      }
+      s.noalias() -= c * c.transpose();
     }
     if (!chol6(s)) return false;
     lfac[i] = s;
