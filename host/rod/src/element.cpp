@@ -172,20 +172,25 @@ void element_eval(Variant v, const ElementProps& ep, const Vec3& pa, const Vec3&
     mux += o.h_ux;
     mxx += o.h_xx;
   }
-  const Mat3 mxu = mux.transpose();
-  const Mat3 U = hat(u);
+  // to world first: w = A^T (dp_b - dp_a), alpha = A^T a, beta = A^T b, so every layer-1 block
+  // is A (.) A^T of one built from muu, mux, mxx, hat(u), gu, gx; conjugating those three and
+  // the vectors (A u = p_b - p_a) and combining in world costs 9 3x3 products instead of 18
+  const Mat3 Muu = a * muu * a.transpose();
+  const Mat3 Mux = a * mux * a.transpose();
+  const Mat3 Mxx = a * mxx * a.transpose();
+  const Vec3 uw = a * u, guw = a * gu, gxw = a * gx;
+  const Mat3 U = hat(uw);
   const Mat3 I = Mat3::Identity();
+  const Mat3 Q = Muu * U;                // muu U
+  const Mat3 P = U.transpose() * Mux;    // U^T mux (and its transpose mxu U)
   // layer 1 blocks in (w, alpha, beta)
-  const Mat3 hww = muu;
-  const Mat3 hwa = muu * U - mux + gk * hat(gu).transpose();
-  const Mat3 hwb = mux;
-  const Mat3 haa = U.transpose() * muu * U - U.transpose() * mux - mxu * U + mxx +
-                   gk * (0.5 * (gu * u.transpose() + u * gu.transpose()) - gu.dot(u) * I);
-  const Mat3 hab = U.transpose() * mux - mxx + gk * 0.5 * hat(gx);
-  const Mat3 hbb = mxx;
-  // to world DOFs: w = A^T (dp_b - dp_a), alpha = A^T a, beta = A^T b
-  auto W = [&a](const Mat3& x) -> Mat3 { return a * x * a.transpose(); };
-  const Mat3 Hww = W(hww), Hwa = W(hwa), Hwb = W(hwb), Haa = W(sym(haa)), Hab = W(hab), Hbb = W(sym(hbb));
+  const Mat3 Hww = Muu;
+  const Mat3 Hwa = Q - Mux + gk * hat(guw).transpose();
+  const Mat3 Hwb = Mux;
+  const Mat3 Haa = sym(Mat3(U.transpose() * Q - P - P.transpose() + Mxx)) +
+                   gk * (0.5 * (guw * uw.transpose() + uw * guw.transpose()) - gu.dot(u) * I);
+  const Mat3 Hab = P - Mxx + gk * 0.5 * hat(gxw);
+  const Mat3 Hbb = sym(Mxx);
   out.h_aa.topLeftCorner<3, 3>() = Hww;
   out.h_aa.topRightCorner<3, 3>() = -Hwa;
   out.h_aa.bottomLeftCorner<3, 3>() = -Hwa.transpose();
