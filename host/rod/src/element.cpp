@@ -36,7 +36,8 @@ struct HalfRot {
 inline HalfRot half_rotation(const Vec3& psi, const Vec3& u, const RodriguesCoeffs& rc) {
   HalfRot h;
   const Mat3 P = hat(psi);
-  h.e = Mat3::Identity() + rc.s * P + rc.b * P * P;
+  // [psi]^2 = psi psi^T - |psi|^2 I (no 3x3 product)
+  h.e = Mat3::Identity() + rc.s * P + rc.b * (psi * psi.transpose() - psi.squaredNorm() * Mat3::Identity());
   h.eu = h.e * u;
   const Vec3 pxu = psi.cross(u);
   const double pu = psi.dot(u);
@@ -84,7 +85,7 @@ void layer2(Variant v, double l, const Vec3& u, const Mat3& r, const Mat6* k, La
     o.s.tail<3>() = phi;
     if (!hessian) return;
     const LogJacobianCoeffs kc = log_jacobian_coeffs(t);
-    const Mat3 jinv = I - 0.5 * hat(phi) + kc.k * hat(phi) * hat(phi);
+    const Mat3 jinv = I - 0.5 * hat(phi) + kc.k * (phi * phi.transpose() - t * t * I);
     o.s_yu = I;
     o.s_yx.setZero();
     o.s_wx = jinv;
@@ -102,7 +103,7 @@ void layer2(Variant v, double l, const Vec3& u, const Mat3& r, const Mat6* k, La
   o.s.tail<3>() = phi;
   if (!hessian) return;
   const LogJacobianCoeffs kc = log_jacobian_coeffs(t);
-  const Mat3 jinv = I - 0.5 * hat(phi) + kc.k * hat(phi) * hat(phi);
+  const Mat3 jinv = I - 0.5 * hat(phi) + kc.k * (phi * phi.transpose() - t * t * I);
   const Mat3 dy_dphi = -0.5 * hr.jpsi;
   o.s_yu = hr.e;
   o.s_yx = dy_dphi * jinv;
