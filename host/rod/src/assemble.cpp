@@ -40,7 +40,12 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
                    const std::vector<Mat3>& rot, const std::vector<Vec3>& spin) {
   const int lo = d.first, hi = m.nnode() - 1;
   for (int i = lo; i <= hi; ++i) d.grad[i].setZero();
-  if (hessian) d.hess.set_zero(lo, hi);
+  // element blocks are assigned where they are the first contribution (diag[lo], off[e],
+  // diag[e+1]) instead of zeroing everything first: same sums in the same order
+  if (hessian) {
+    d.hess.off[hi].setZero();
+    if (lo == hi) d.hess.diag[lo].setZero();
+  }
   double e_el = 0.0, e_pot = 0.0, e_load = 0.0;
   const Gauss& gr = gauss_rule(d.gauss_points);
   detail::ElementEval ev;
@@ -53,9 +58,12 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
     d.grad[e] += ev.grad_a;
     d.grad[e + 1] += ev.grad_b;
     if (hessian) {
-      d.hess.diag[e] += ev.h_aa;
-      d.hess.off[e] += ev.h_ab;
-      d.hess.diag[e + 1] += ev.h_bb;
+      if (e == lo)
+        d.hess.diag[e] = ev.h_aa;
+      else
+        d.hess.diag[e] += ev.h_aa;
+      d.hess.off[e] = ev.h_ab;
+      d.hess.diag[e + 1] = ev.h_bb;
     }
     // distributed dead load, consistent (linear) lumping
     if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
