@@ -11,6 +11,7 @@ void BlockTridiag::resize(int n) {
   off.assign(n, Mat6::Zero());
   lfac.assign(n, Mat6::Zero());
   cfac.assign(n, Mat6::Zero());
+  linv.assign(n, Vec6::Zero());
   rot_extra.assign(n, Mat3::Zero());
   lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
 }
@@ -26,13 +27,14 @@ namespace {
 
 // in-place lower Cholesky of a 6x6; false on a non-positive or non-finite pivot. Right-looking
 // on whole 6-columns (fixed size, so SSE2 pairs) with the upper part zeroed as it goes.
-inline bool chol6(Mat6& a) {
+inline bool chol6(Mat6& a, Vec6& inv) {
   for (int j = 0; j < 6; ++j) {
     const double d = a(j, j);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double ljj = std::sqrt(d);
     for (int i = 0; i < j; ++i) a(i, j) = 0.0;
-    a.col(j) *= 1.0 / ljj;
+    inv[j] = 1.0 / ljj;
+    a.col(j) *= inv[j];
     a(j, j) = ljj;
     for (int c = j + 1; c < 6; ++c) a.col(c) -= a(c, j) * a.col(j);
   }
@@ -57,15 +59,16 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
       // C_i = off_{i-1}^T L_{i-1}^{-T}: column r of C_i is row r of L^{-1} off, so forward
       // substitution runs on contiguous 6-vectors (columns of C_i)
       const Mat6& l = lfac[i - 1];
+      const Vec6& li = linv[i - 1];
       Mat6& c = cfac[i];
       c = off[i - 1].transpose();
       for (int r = 0; r < 6; ++r) {
         for (int k = 0; k < r; ++k) c.col(r) -= l(r, k) * c.col(k);
-        c.col(r) /= l(r, r);
+        c.col(r) *= li[r];
       }
       s.noalias() -= c * c.transpose();
     }
-    if (!chol6(s)) return false;
+    if (!chol6(s, linv[i])) return false;
     lfac[i] = s;
   }
   return true;
@@ -109,7 +112,7 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
     for (int j = 0; j < 6; ++j) {
       double v = r[j];
       for (int k = 0; k < j; ++k) v -= l(j, k) * r[k];
-      r[j] = v / l(j, j);
+      r[j] = v * linv[i][j];
     }
     x[i] = r;
   }
@@ -121,7 +124,7 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
     for (int j = 5; j >= 0; --j) {
       double v = r[j];
       for (int k = j + 1; k < 6; ++k) v -= l(k, j) * r[k];
-      r[j] = v / l(j, j);
+      r[j] = v * linv[i][j];
     }
     x[i] = r;
   }

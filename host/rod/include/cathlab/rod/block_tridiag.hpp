@@ -16,6 +16,7 @@ struct BlockTridiag {
   std::vector<Mat6> off;   // (n) off[i] couples i and i+1; the last is unused
   std::vector<Mat6> lfac;  // (n) L_i
   std::vector<Mat6> cfac;  // (n) C_i
+  std::vector<Vec6> linv;  // (n) 1 / diag(L_i): the block recurrence is latency-bound, multiply not divide
   // non-symmetric variant: diag[i] + [0 0; 0 rot_extra[i]] by block LU (Thomas), used when the
   // Newton matrix carries the skew load stiffness of dead torques
   std::vector<Mat3> rot_extra;                     // (n)
