@@ -11,6 +11,7 @@ void BlockTridiag::resize(int n) {
   off.assign(n, Mat6::Zero());
   lfac.assign(n, Mat6::Zero());
   cfac.assign(n, Mat6::Zero());
+  linv.assign(n, Vec6::Zero());
   rot_extra.assign(n, Mat3::Zero());
   lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
 }
@@ -24,29 +25,29 @@ void BlockTridiag::set_zero(int lo, int hi) {
 
 namespace {
 
-// in-place lower Cholesky of a 6x6; false on a non-positive or non-finite pivot
-inline bool chol6(Mat6& a) {
+// in-place lower Cholesky of a 6x6; false on a non-positive or non-finite pivot. Right-looking
+// on whole 6-columns (fixed size, so SSE2 pairs) with the upper part zeroed as it goes.
+inline bool chol6(Mat6& a, Vec6& inv) {
   for (int j = 0; j < 6; ++j) {
-    double d = a(j, j);
-    for (int k = 0; k < j; ++k) d -= a(j, k) * a(j, k);
+    const double d = a(j, j);
     if (!(d > 0.0) || !std::isfinite(d)) return false;
     const double ljj = std::sqrt(d);
-    a(j, j) = ljj;
-    const double inv = 1.0 / ljj;
-    for (int i = j + 1; i < 6; ++i) {
-      double s = a(i, j);
-      for (int k = 0; k < j; ++k) s -= a(i, k) * a(j, k);
-      a(i, j) = s * inv;
-    }
-  }
-  for (int j = 1; j < 6; ++j)
     for (int i = 0; i < j; ++i) a(i, j) = 0.0;
+    inv[j] = 1.0 / ljj;
+    a.col(j) *= inv[j];
+    a(j, j) = ljj;
+    for (int c = j + 1; c < 6; ++c) a.col(c) -= a(c, j) * a.col(j);
+  }
   return true;
 }
 
 }  // namespace
 
 bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
+  // hand-written fixed-size loops: Eigen's triangularView<Lower>().solveInPlace on a 6x6
+  // right-hand side goes through its dynamic trsm/gemm kernels (packing, ~3000 instructions
+  // per block); here the column solve and the Schur update are plain unrolled-able loops, and
+  // the update fills only the lower triangle that chol6 reads
   lu_active = false;
   for (int i = lo; i <= hi; ++i) {
     Mat6 s = diag[i];
@@ -55,13 +56,19 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
       s(k + 3, k + 3) += shift_rot;
     }
     if (i > lo) {
-      // C_i^T = L_{i-1}^{-1} off_{i-1}
-      Mat6 ct = off[i - 1];
-      lfac[i - 1].triangularView<Eigen::Lower>().solveInPlace(ct);
-      cfac[i] = ct.transpose();
-      s.noalias() -= cfac[i] * ct;
+      // C_i = off_{i-1}^T L_{i-1}^{-T}: column r of C_i is row r of L^{-1} off, so forward
+      // substitution runs on contiguous 6-vectors (columns of C_i)
+      const Mat6& l = lfac[i - 1];
+      const Vec6& li = linv[i - 1];
+      Mat6& c = cfac[i];
+      c = off[i - 1].transpose();
+      for (int r = 0; r < 6; ++r) {
+        for (int k = 0; k < r; ++k) c.col(r) -= l(r, k) * c.col(k);
+        c.col(r) *= li[r];
+      }
+      s.noalias() -= c * c.transpose();
     }
-    if (!chol6(s)) return false;
+    if (!chol6(s, linv[i])) return false;
     lfac[i] = s;
   }
   return true;
@@ -101,14 +108,24 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
   for (int i = lo; i <= hi; ++i) {
     Vec6 r = b[i];
     if (i > lo) r.noalias() -= cfac[i] * x[i - 1];
-    lfac[i].triangularView<Eigen::Lower>().solveInPlace(r);
+    const Mat6& l = lfac[i];
+    for (int j = 0; j < 6; ++j) {
+      double v = r[j];
+      for (int k = 0; k < j; ++k) v -= l(j, k) * r[k];
+      r[j] = v * linv[i][j];
+    }
     x[i] = r;
   }
   // backward: L^T x = z
   for (int i = hi; i >= lo; --i) {
     Vec6 r = x[i];
     if (i < hi) r.noalias() -= cfac[i + 1].transpose() * x[i + 1];
-    lfac[i].transpose().triangularView<Eigen::Upper>().solveInPlace(r);
+    const Mat6& l = lfac[i];
+    for (int j = 5; j >= 0; --j) {
+      double v = r[j];
+      for (int k = j + 1; k < 6; ++k) v -= l(k, j) * r[k];
+      r[j] = v * linv[i][j];
+    }
     x[i] = r;
   }
 }
