@@ -1,5 +1,5 @@
 # navigation engine: insertion, placement, relaxation, the paper's scenarios
-cathlab_test(nav_tests engine_test.cpp scenario_test.cpp LIBS cathlab_navio LABELS nav)
+cathlab_test(nav_tests engine_test.cpp scenario_test.cpp arch_cobra_test.cpp LIBS cathlab_navio LABELS nav)
 target_include_directories(nav_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 # the sim command end to end on the paper's Fig. 7 manoeuvre (exit code 1 if a step failed)
 if(TARGET cathlab)
