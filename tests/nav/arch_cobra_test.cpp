@@ -19,10 +19,9 @@ namespace {
 // into the left subclavian ostium on the way back. Every step must converge with the catheter
 // never more than 0.1 mm outside the wall.
 // Measured: enters the LSA at 518 mm inserted (tip 12.6 mm from the branch's first centreline
-// point, i.e. at the ostium, 0.015 mm worst penetration in that step). The engagement is narrow:
-// from 522 mm the tip slides past the ostium; from 520 mm with the whole 2 rad in one step it
-// also engages; further pushing or pulling from the engaged state does not converge (the
-// hook snaps out) -- see docs/nav.md.
+// point, at the ostium; 0.015 mm penetration in that step). The window is narrow (docs/nav.md):
+// overshooting to 518 or 522 mm, or turning 1.5-1.75 rad, misses or does not converge, and from
+// the engaged state a further push or pull does not converge (the hook snaps out).
 TEST(Arch, CobraPullBackEngagesTheLeftSubclavian) {
   auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
   const Settings s;
