@@ -8,6 +8,7 @@ int demo_main(int argc, char** argv);
 int render_demo_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int rod_main(int argc, char** argv);
+int rig_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -15,6 +16,7 @@ const Command* commands() {
       {"render-demo", "render a synthetic fluoroscopy session to PNG frames + JSON", render_demo_main},
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"rod", "solve a static rod problem from JSON (docs/rod.md)", rod_main},
+      {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
