@@ -71,7 +71,8 @@ Calibration parse_calibration(const std::string& text, const std::string& origin
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double (1e999): both bad files
     throw CalibrationFileError(origin + ": not valid JSON: " + e.what());
   }
   if (!root.is_object()) throw CalibrationFileError(origin + ": top level must be a JSON object");
