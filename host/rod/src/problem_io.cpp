@@ -225,7 +225,8 @@ std::string parse_problem(const std::string& text, Problem& out) {
   json root;
   try {
     root = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {
+    // parse_error, and out_of_range for a number beyond double (1e999)
     return std::string("json: ") + e.what();
   }
   try {
