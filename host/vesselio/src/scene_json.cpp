@@ -90,6 +90,9 @@ vessel::SceneDef parse_scene_json(std::string_view text, const std::filesystem::
       else ++col;
     }
     throw Error(source + ":" + std::to_string(line) + ":" + std::to_string(col) + ": JSON syntax error: " + e.what());
+  } catch (const json::exception& e) {
+    // out_of_range: a number beyond double (1e999) — nlohmann gives no position for it
+    throw Error(source + ": JSON number out of range: " + e.what());
   }
   const Reader rd{source};
   rd.only(root, "", {"format", "version", "name", "description", "radius_policy", "vessels", "access",

@@ -225,6 +225,8 @@ std::string b64_block(std::string_view s, size_t off, const Layout& L, const std
   if (!L.compressed) {
     const size_t hc = b64_len(L.hs);
     const std::string h = b64_decode(s, off, hc, what);
+    // b64_decode stops at the end of the data: a short header must not be read past its end
+    if (h.size() < L.hs) throw Error(what + ": truncated array header");
     const uint64_t n = read_uint(h.data(), L);
     if (n > s.size()) throw Error(what + ": array longer than the data");
     if (hc >= 1 && off + hc <= s.size() && s[off + hc - 1] == '=') {
@@ -234,11 +236,13 @@ std::string b64_block(std::string_view s, size_t off, const Layout& L, const std
     return b64_decode(s, off, b64_len(L.hs + n), what).substr(L.hs, n);
   }
   const std::string h3 = b64_decode(s, off, b64_len(3 * L.hs), what);
+  if (h3.size() < 3 * L.hs) throw Error(what + ": truncated compression header");
   const uint64_t nb = read_uint(h3.data(), L);
   if (nb > s.size()) throw Error(what + ": implausible block count");
   const size_t hbytes = (3 + nb) * L.hs;
   const size_t hc = b64_len(hbytes);
   const std::string header = b64_decode(s, off, hc, what).substr(0, hbytes);
+  if (header.size() < hbytes) throw Error(what + ": truncated compression header");
   uint64_t total = 0;
   for (uint64_t b = 0; b < nb; ++b) total += read_uint(header.data() + (3 + b) * L.hs, L);
   if (total > s.size()) throw Error(what + ": compressed sizes exceed the data");
