@@ -7,6 +7,9 @@
 // raises the sticky STATUS_COMMAND_REJECTED and changes nothing else: the stream goes on.
 #include "cathlab_fw/app.hpp"
 
+#include <cstring>
+#include <type_traits>
+
 namespace cathlab::fw {
 
 void App::handle_rx() {
@@ -44,7 +47,12 @@ void App::handle_command(const wire::HostCommand& cmd) {
       break;
     }
     case cathlab_rig_HostCommand_zero_tag: {
-      const auto axis = cmd.body.zero.axis;
+      // proto3 enums are open: nanopb stores any wire value (54, say) in the C enum, and
+      // loading an enum outside its range is UB (the compiler may drop this check), so the
+      // value is read through its underlying integer type
+      std::underlying_type_t<cathlab_rig_Axis> axis = 0;
+      static_assert(sizeof axis == sizeof cmd.body.zero.axis);
+      std::memcpy(&axis, &cmd.body.zero.axis, sizeof axis);
       if (axis != cathlab_rig_Axis_AXIS_INSERTION && axis != cathlab_rig_Axis_AXIS_TWIST &&
           axis != cathlab_rig_Axis_AXIS_BOTH)
         return reject();
