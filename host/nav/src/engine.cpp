@@ -193,6 +193,15 @@ void Engine::run_to_target() {
         // give up for now: keep the last good state, the next call tries again
         relax(m, st, *wall_);
         measure(m, st, *wall_);
+        // that relaxation runs at the scene's alpha: a state that met the limit only with a
+        // raised alpha can settle back out past it (0.10015 mm seen); then keep it as it was
+        bool finite = std::isfinite(rep.max_penetration_m);
+        for (int i = st.rod.first; i < m.nnode() && finite; ++i)
+          finite = st.rod.pos[i].allFinite() && st.rod.rot[i].allFinite();
+        if (!finite || rep.max_penetration_m > cfg.max_penetration_m) {
+          restore(st);
+          measure(m, st, *wall_);
+        }
         rep.ok = false;
         rep.reached = false;
         ++st.warnings;
