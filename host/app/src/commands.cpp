@@ -9,6 +9,7 @@ int render_demo_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int rod_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
+int soak_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -17,6 +18,7 @@ const Command* commands() {
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"rod", "solve a static rod problem from JSON (docs/rod.md)", rod_main},
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},
+      {"soak", "the host path against the simulated rig for a long time, with faults; unplug/replug cycles", soak_main},
       {nullptr, nullptr, nullptr},
   };
   return table;

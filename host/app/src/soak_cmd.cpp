@@ -1,0 +1,110 @@
+// cathlab soak — the long run of the host path against the simulated rig (host/soak): rig at
+// 4 kHz with drops, bit flips, stalls, garbage and unplugs, the app's loop headless (link ->
+// tracker -> navigation engine); or n unplug / replug cycles. Prints figures; exit 1 if a check
+// failed (host state not the rig's, link not back, reconnect missing).
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "cathlab/soak/soak.hpp"
+#include "command.hpp"
+
+namespace cathlab::app {
+
+namespace {
+
+void usage() {
+  std::printf(
+      "usage: cathlab soak [--seconds 60] [--rate 4000] [--drop 0.001] [--corrupt 0.005]\n"
+      "                    [--fault-interval 5] [--rss-interval 10] [--seed N]\n"
+      "       cathlab soak --unplug-cycles 100 [--unplug-ms 50]\n"
+      "  the simulated rig at --rate with faults (a stall, garbage or an unplug every\n"
+      "  --fault-interval s), the app's loop headless at 60 Hz: frames, gaps, errors, RSS over\n"
+      "  time, step-time p50/p99/max; or unplug/replug cycles with reconnect times\n");
+}
+
+void print_p(const char* what, const soak::Percentiles& p) {
+  std::printf("%-22s p50 %8.3f  p99 %8.3f  max %8.3f ms  (n %zu)\n", what, p.p50, p.p99, p.max, p.n);
+}
+
+}  // namespace
+
+int soak_main(int argc, char** argv) {
+  soak::SoakConfig c;
+  soak::UnplugConfig u;
+  bool unplug = false;
+  for (int i = 0; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto val = [&]() -> const char* {
+      if (i + 1 >= argc) {
+        std::fprintf(stderr, "soak: %s needs a value\n", a.c_str());
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    auto num = [&](double lo, double hi) {
+      const char* s = val();
+      char* end = nullptr;
+      const double v = std::strtod(s, &end);
+      if (end == s || *end != '\0' || !(v >= lo && v <= hi)) {
+        std::fprintf(stderr, "soak: %s: '%s' is not a number in [%g, %g]\n", a.c_str(), s, lo, hi);
+        std::exit(2);
+      }
+      return v;
+    };
+    if (a == "--help" || a == "-h") {
+      usage();
+      return 0;
+    } else if (a == "--seconds") c.seconds = num(1, 7 * 86400);
+    else if (a == "--rate") u.rate_hz = c.rate_hz = static_cast<std::uint32_t>(num(10, 4000));
+    else if (a == "--drop") c.drop_probability = num(0, 0.5);
+    else if (a == "--corrupt") c.corrupt_probability = num(0, 0.5);
+    else if (a == "--fault-interval") c.fault_interval_s = num(0.5, 3600);
+    else if (a == "--rss-interval") c.rss_interval_s = num(0.1, 3600);
+    else if (a == "--seed") c.seed = static_cast<std::uint64_t>(num(0, 9e15));
+    else if (a == "--unplug-cycles") { unplug = true; u.cycles = static_cast<int>(num(1, 1e6)); }
+    else if (a == "--unplug-ms") u.unplug_ms = static_cast<int>(num(1, 60000));
+    else {
+      std::fprintf(stderr, "soak: unknown argument %s\n", a.c_str());
+      usage();
+      return 2;
+    }
+  }
+  if (unplug) {
+    const soak::UnplugResult r = soak::run_unplug_cycles(u);
+    std::printf("unplug/replug: %d cycles (%d ms away, alternate power cycles), %llu connects\n", r.cycles,
+                u.unplug_ms, static_cast<unsigned long long>(r.connects));
+    print_p("reconnect (replug->sample)", r.reconnect_ms);
+    std::printf("state jumps: %d cycles, max error %lld counts\n", r.state_jumps,
+                static_cast<long long>(r.max_state_error_counts));
+    if (!r.error.empty()) std::fprintf(stderr, "soak: %s\n", r.error.c_str());
+    return (r.error.empty() && r.state_jumps == 0 && r.cycles == u.cycles) ? 0 : 1;
+  }
+  const soak::SoakResult r = soak::run_app_soak(c);
+  std::printf("soak: %.1f s at %u Hz, %llu loop steps\n", r.seconds, c.rate_hz, static_cast<unsigned long long>(r.steps));
+  std::printf("device: %llu frames, %llu sent, %llu dropped, %llu corrupted, %llu unplugs, %llu stalls\n",
+              (unsigned long long)r.device_frames, (unsigned long long)r.sent, (unsigned long long)r.dropped,
+              (unsigned long long)r.corrupted, (unsigned long long)r.unplugs, (unsigned long long)r.stalls);
+  std::printf("host:   %llu frames, %llu lost in %llu gaps, %llu errors (%llu crc), %llu connects, %llu disconnects, "
+              "%llu queue overflows\n",
+              (unsigned long long)r.host_frames, (unsigned long long)r.lost, (unsigned long long)r.gaps,
+              (unsigned long long)r.link_errors, (unsigned long long)r.crc_errors, (unsigned long long)r.connects,
+              (unsigned long long)r.disconnects, (unsigned long long)r.queue_overflows);
+  std::printf("nav:    %llu not ok, %llu not reached, max penetration %.4f mm\n", (unsigned long long)r.nav_not_ok,
+              (unsigned long long)r.nav_not_reached, r.max_penetration_mm);
+  print_p("step (rig + nav)", r.step_ms);
+  print_p("nav step", r.nav_ms);
+  std::printf("state: max change per step %lld counts (largest scripted step %lld), end mismatch %lld\n",
+              (long long)r.max_jump_counts, (long long)r.max_expected_step_counts, (long long)r.state_mismatch);
+  std::printf("rss [MB]:");
+  for (const auto& s : r.rss) std::printf(" %.0fs=%.1f", s.t_s, s.rss_mb);
+  std::printf("\n");
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "soak: %s\n", r.error.c_str());
+    return 1;
+  }
+  return 0;
+}
+
+}  // namespace cathlab::app

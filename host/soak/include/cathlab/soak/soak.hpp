@@ -1,0 +1,84 @@
+// soak — the host path run for a long time against the simulated rig, with faults.
+//
+// run_app_soak: a SimRig at max_rate_hz (4 kHz: the firmware's highest rate) with random frame
+// drops and bit flips, and every few seconds a stall, a burst of line garbage and an unplug
+// (alternately with and without a power cycle). The host side is what the app runs each
+// simulation step, headless: RigInput::update() (link -> tracker) and Engine::set_target() of
+// the navigation engine (Y-tube, pigtail catheter) from the rig's insertion and twist. The rig
+// moves by scripted steps (known totals), so the host state can be checked exactly: it must
+// equal the sum of the steps the device counted while plugged (motion while unplugged is not
+// seen by design, docs/rig.md), and it may never move by more than one scripted step per loop.
+//
+// run_unplug_cycles: n cycles of unplug -> replug (alternating power cycle); per cycle the time
+// from the replug to the first fresh sample on the host, and the state check across it.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace cathlab::soak {
+
+struct SoakConfig {
+  double seconds = 60.0;
+  std::uint32_t rate_hz = 4000;
+  double loop_hz = 60.0;             // simulation steps per second (the fluoroscopy loop)
+  double drop_probability = 1e-3;
+  double corrupt_probability = 5e-3;
+  double fault_interval_s = 5.0;     // a stall, garbage, or an unplug every this long
+  int stall_ms = 250;
+  int unplug_ms = 300;
+  std::uint64_t seed = 20261213;
+  double rss_interval_s = 10.0;      // RSS sample spacing
+};
+
+struct Percentiles {
+  double p50 = 0, p99 = 0, max = 0;
+  std::size_t n = 0;
+};
+
+struct RssSample {
+  double t_s;
+  double rss_mb;
+};
+
+struct SoakResult {
+  std::string error;                 // non-empty: the run could not start or a check failed
+  double seconds = 0;
+  std::uint64_t device_frames = 0, sent = 0, dropped = 0, corrupted = 0, unplugs = 0, stalls = 0;
+  std::uint64_t host_frames = 0, lost = 0, gaps = 0, link_errors = 0, crc_errors = 0, connects = 0,
+                disconnects = 0, queue_overflows = 0;
+  std::uint64_t steps = 0, nav_not_ok = 0, nav_not_reached = 0;
+  double max_penetration_mm = 0;
+  Percentiles step_ms;               // whole loop body: rig update + engine step
+  Percentiles nav_ms;                // engine step alone
+  std::vector<RssSample> rss;        // RSS over time
+  std::int64_t max_jump_counts = 0;  // largest change of the host insertion state in one loop
+  std::int64_t max_expected_step_counts = 0;  // the largest scripted step
+  std::int64_t state_mismatch = 0;   // host state minus the counted truth at the end (must be 0)
+};
+
+SoakResult run_app_soak(const SoakConfig& cfg);
+
+struct UnplugConfig {
+  int cycles = 100;
+  int unplug_ms = 50;
+  std::uint32_t rate_hz = 4000;
+  int timeout_ms = 10000;            // per reconnect
+};
+
+struct UnplugResult {
+  std::string error;
+  int cycles = 0;
+  Percentiles reconnect_ms;          // replug -> first fresh sample on the host
+  int state_jumps = 0;               // cycles after which the host state was not exactly the truth
+  std::int64_t max_state_error_counts = 0;
+  std::uint64_t connects = 0;
+};
+
+UnplugResult run_unplug_cycles(const UnplugConfig& cfg);
+
+Percentiles percentiles(std::vector<double> v);
+double rss_mb();  // this process's resident set [MB] (/proc/self/status VmRSS)
+
+}  // namespace cathlab::soak
