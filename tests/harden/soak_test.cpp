@@ -51,7 +51,9 @@ TEST(Soak, FaultsNeverCorruptTheHostState) {
   // memory: after the first RSS sample (the engine and buffers exist then) it must not grow
   // with the frames; 4 MB is what 16 bytes leaked per frame would cost in 60 s at 4 kHz
   ASSERT_GE(r.rss.size(), 2u);
+#if !defined(__SANITIZE_ADDRESS__)  // ASan's quarantine holds freed memory: RSS grows by design
   EXPECT_LT(r.rss.back().rss_mb - r.rss[1 < r.rss.size() - 1 ? 1 : 0].rss_mb, 4.0);
+#endif
 }
 
 TEST(Soak, UnplugReplugCyclesReconnectWithoutAJump) {
