@@ -198,10 +198,10 @@ TEST_P(NavProperty, RandomIncrementsKeepTheInvariants) {
   EXPECT_EQ(st.increments, steps_of(c));
 }
 
-// same seed, same trajectory, bit for bit (a shorter walk: it runs twice)
+// same seed, same trajectory, bit for bit (a shorter walk: it runs three times)
 TEST_P(NavProperty, SameSeedSameTrajectory) {
   const Case c = cases()[static_cast<std::size_t>(GetParam())];
-  const long n = std::min(100L, steps_of(c));
+  const long n = std::clamp(steps_of(c) / 5, 5L, 100L);  // 100 at the default total
   std::vector<double> a, b;
   Stats sa, sb;
   run(c, 77, n, sa, &a);
