@@ -46,7 +46,11 @@ TEST(Soak, FaultsNeverCorruptTheHostState) {
   }
   // a corrupted frame is never taken for a good one: every one the host accepted is counted
   EXPECT_LE(r.host_frames, r.sent);
+#if !defined(__SANITIZE_ADDRESS__)
+  // the loop keeps up with 4 kHz (under ASan a nav step can take 0.6 s and the queue of 8192
+  // samples overflows; harmless for the state, which each sample carries in full, and counted)
   EXPECT_EQ(r.queue_overflows, 0u);
+#endif
   EXPECT_LE(r.max_penetration_mm, 0.1);
   // memory: after the first RSS sample (the engine and buffers exist then) it must not grow
   // with the frames; 4 MB is what 16 bytes leaked per frame would cost in 60 s at 4 kHz
