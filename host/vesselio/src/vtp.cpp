@@ -282,6 +282,8 @@ std::vector<double> to_doubles(const std::string& bytes, const std::string& t, b
     else if (t == "UInt16") { uint16_t v; std::memcpy(&v, b, 2); out[i] = v; }
     else if (t == "Int8") { int8_t v; std::memcpy(&v, b, 1); out[i] = v; }
     else { uint8_t v; std::memcpy(&v, b, 1); out[i] = v; }
+    // inf / NaN in a centreline or radius would travel on into the tree as NaN geometry
+    if (!std::isfinite(out[i])) throw Error(what + ": value " + std::to_string(i) + " is not finite");
   }
   return out;
 }
@@ -295,6 +297,7 @@ std::vector<double> parse_ascii(const std::string& text, const std::string& what
     char* end = nullptr;
     const double v = std::strtod(p, &end);
     if (end == p) throw Error(what + ": '" + std::string(p, std::min<size_t>(12, std::strlen(p))) + "' is not a number");
+    if (!std::isfinite(v)) throw Error(what + ": value " + std::to_string(out.size()) + " is not finite");
     out.push_back(v);
     p = end;
   }
