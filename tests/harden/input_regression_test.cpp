@@ -64,4 +64,30 @@ TEST(FuzzRegression, VtpTruncatedBase64HeaderIsAnError) {
   EXPECT_THROW(vesselio::parse_vtp(vtp, "MaximumInscribedSphereRadius", "t.vtp"), vessel::Error);
 }
 
+// inf / NaN values (binary Float32 here; "nan" in ascii too) were imported as NaN geometry
+TEST(FuzzRegression, VtpNonFiniteValuesAreAnError) {
+  const std::string head = R"(<?xml version="1.0"?>
+<VTKFile type="PolyData" version="1.0" byte_order="LittleEndian">
+  <PolyData>
+    <Piece NumberOfPoints="2" NumberOfLines="1">
+      <PointData>
+        <DataArray type="Float64" Name="MaximumInscribedSphereRadius" format="ascii">0.5 0.5</DataArray>
+      </PointData>
+      <Points>
+        <DataArray type="Float64" Name="Points" NumberOfComponents="3" format="ascii">)";
+  const std::string tail = R"(</DataArray>
+      </Points>
+      <Lines>
+        <DataArray type="Int64" Name="connectivity" format="ascii">0 1</DataArray>
+        <DataArray type="Int64" Name="offsets" format="ascii">2</DataArray>
+      </Lines>
+    </Piece>
+  </PolyData>
+</VTKFile>
+)";
+  EXPECT_NO_THROW(vesselio::parse_vtp(head + "0 0 0 0 0 1" + tail, "MaximumInscribedSphereRadius", "t.vtp"));
+  EXPECT_THROW(vesselio::parse_vtp(head + "0 0 0 0 nan 1" + tail, "MaximumInscribedSphereRadius", "t.vtp"), vessel::Error);
+  EXPECT_THROW(vesselio::parse_vtp(head + "0 0 inf 0 0 1" + tail, "MaximumInscribedSphereRadius", "t.vtp"), vessel::Error);
+}
+
 }  // namespace
