@@ -12,6 +12,7 @@ int run_main(int argc, char** argv);
 int rod_main(int argc, char** argv);
 int sim_main(int argc, char** argv);
 int bench_nav_main(int argc, char** argv);
+int soak_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -23,6 +24,7 @@ const Command* commands() {
       {"rod", "solve a static rod problem from JSON (docs/rod.md)", rod_main},
       {"sim", "run a move script on a catheter in a scene, report every step", sim_main},
       {"bench-nav", "navigation stability map and speed/accuracy sweep (CSV + PNG)", bench_nav_main},
+      {"soak", "the host path against the simulated rig for a long time, with faults; unplug/replug cycles", soak_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
