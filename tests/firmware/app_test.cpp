@@ -494,3 +494,28 @@ TEST_F(AppTest, BenchBoardFollowsTheInjectedTrajectoryExactly) {
     EXPECT_EQ(d.frames[n].status, 0u) << n;
   }
 }
+
+// found by the fw_command fuzz target: when the boot DeviceInfo does not fit the tx ring, the
+// delimiter that used to lead it was lost too, and a fresh host threw the first frame away as
+// the tail of an unknown one (a counted mid-frame error)
+TEST(AppBoot, FirstWriteAfterBootIsLedByADelimiterEvenIfTheAnnouncementWasDropped) {
+  fake::reset();
+  fake::board().tx_capacity = 20;  // too small for DeviceInfo, big enough for nothing else yet
+  cathlab::fw::App app;
+  fake::Host host;
+  app.init();
+  EXPECT_TRUE(fake::board().tx.empty());
+  EXPECT_TRUE(app.status().bits() & cathlab_rig_StatusBit_STATUS_TX_DROPPED);
+  fake::board().tx_capacity = 4096;
+  host.send(fake::cmd_start());
+  app.poll();
+  for (int i = 0; i < 5; ++i) {
+    fake::board().tick();
+    app.poll();
+  }
+  ASSERT_FALSE(fake::board().tx.empty());
+  EXPECT_EQ(fake::board().tx.front(), 0x00);
+  const fake::Decoded d = host.drain();
+  EXPECT_FALSE(d.infos.empty() && d.frames.empty());
+  EXPECT_EQ(host.stats().errors(), 0u);
+}

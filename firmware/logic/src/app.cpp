@@ -20,6 +20,7 @@ void App::init() {
   debounce_.set_period(period_of_rate(rate_hz_));
   if (board_reset_was_watchdog()) status_.raise(Fault::kWatchdogReset);
 
+  lead_pending_ = true;
   // the announcement (led by a delimiter, like every reply: the host's deframer starts clean)
   send_info();
 

@@ -95,9 +95,11 @@ void App::send_pong(std::uint32_t token) {
 // deframer was left mid-frame by line noise, decodes the reply instead of discarding it as the
 // tail of a frame (for DeviceInfo that would cost a handshake retry). An idle delimiter is no
 // error and costs one byte on rare messages; frames, sent back to back, need none.
+// The first write after boot is led by one too, whatever it is: if the boot DeviceInfo did not
+// fit the tx ring, the first frame must still reach a fresh host deframer whole.
 bool App::send(const wire::DeviceMessage& msg, bool lead_delimiter) {
   std::uint8_t buf[1 + wire::kMaxDeviceFrameBytes];
-  const std::size_t lead = lead_delimiter ? 1u : 0u;
+  const std::size_t lead = (lead_delimiter || lead_pending_) ? 1u : 0u;
   buf[0] = wire::kDelimiter;
   const std::size_t n = wire::encode_device_message(msg, buf + lead, sizeof buf - lead);
   // n == 0 cannot happen with bounded fields; treat it like a full ring rather than assert
@@ -106,6 +108,7 @@ bool App::send(const wire::DeviceMessage& msg, bool lead_delimiter) {
     return false;
   }
   board_uart_write(buf, lead + n);
+  lead_pending_ = false;
   return true;
 }
 

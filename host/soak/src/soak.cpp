@@ -42,7 +42,6 @@ rig::PortOpener sim_opener(const rig::SimRig& sim) {
 rig::SimRigConfig sim_config(std::uint32_t rate_hz, std::uint64_t seed) {
   rig::SimRigConfig c;
   c.device.rate_hz = rate_hz;
-  c.device.max_rate_hz = std::max<std::uint32_t>(rate_hz, c.device.max_rate_hz);
   c.faults.seed = seed;
   return c;
 }

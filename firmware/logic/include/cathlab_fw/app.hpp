@@ -107,6 +107,7 @@ class App {
   bool have_tick_{false};
   std::uint32_t ticks_processed_{0};
   std::uint32_t seq_{0};               // seq of the next frame
+  bool lead_pending_{true};            // nothing sent since boot: the next write opens with 0x00
 };
 
 }  // namespace cathlab::fw
