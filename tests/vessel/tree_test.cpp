@@ -151,3 +151,31 @@ TEST(Tree, SamplingFollowsArcLength) {
 
 }  // namespace
 }  // namespace cathlab::vessel
+
+namespace cathlab::vessel {
+namespace {
+
+// found by the scene fuzzer: one control point 32 km away made the index build take ~20 s;
+// a vessel beyond anatomical length or below a capillary-free radius is refused by name instead
+TEST(Tree, ImplausibleLengthAndRadiusAreRejectedByName) {
+  {
+    TreeDef def;
+    def.vessels.push_back(straight("far", {0, 0, 0}, {32369.659, 0, 0}, 0.00375));
+    const std::string e = build_error(def);
+    EXPECT_NE(e.find("'far'.points"), std::string::npos) << e;
+    EXPECT_NE(e.find("not anatomy"), std::string::npos) << e;
+  }
+  {
+    TreeDef def;
+    def.vessels.push_back(straight("thin", {0, 0, 0}, {0.1, 0, 0}, 1e-6));
+    EXPECT_NE(build_error(def).find("'thin'.radii[0]"), std::string::npos);
+  }
+  {
+    TreeDef def;  // the bounds themselves are accepted
+    def.vessels.push_back(straight("ok", {0, 0, 0}, {kMaxVesselLength_m * 0.999, 0, 0}, 0.004));
+    EXPECT_EQ(build_error(def), "");
+  }
+}
+
+}  // namespace
+}  // namespace cathlab::vessel

@@ -112,6 +112,17 @@ Tree Tree::build(const TreeDef& def, std::vector<std::string>* warnings) {
       if (k > 0 && (vd.points_m[k] - vd.points_m[k - 1]).norm() < 1e-9)
         throw Error(at + ".points[" + std::to_string(k) + "]: coincides with the previous point");
     }
+    // physiological bounds that also bound the index's cost (pieces ~ length / smallest radius):
+    // found by the scene fuzzer, a 32 km control point made the index build take ~20 s
+    double chord_m = 0.0;
+    for (size_t k = 1; k < vd.points_m.size(); ++k) chord_m += (vd.points_m[k] - vd.points_m[k - 1]).norm();
+    if (chord_m > kMaxVesselLength_m)
+      throw Error(at + ".points: the centreline is " + fmt("%.3g m", chord_m) + " long; a vessel longer than " +
+                  fmt("%.1f m", kMaxVesselLength_m) + " is not anatomy (check the units)");
+    for (size_t k = 0; k < vd.radii_m.size(); ++k)
+      if (vd.radii_m[k] < kMinRadius_m)
+        throw Error(at + ".radii[" + std::to_string(k) + "]: radius " + fmt("%.3g mm", vd.radii_m[k] * 1e3) +
+                    " is below " + fmt("%.3g mm", kMinRadius_m * 1e3) + " (check the units)");
     for (const auto* t : {&vd.tangent_start, &vd.tangent_end})
       if (*t && (!finite(**t) || (*t)->norm() < 1e-12))
         throw Error(at + (t == &vd.tangent_start ? ".tangent_start" : ".tangent_end") +

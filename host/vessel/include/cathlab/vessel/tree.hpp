@@ -63,6 +63,11 @@ struct VesselDef {
   Flow flow = Flow::along_s;
 };
 
+// bounds checked at build: no human vessel is longer, none a catheter enters is thinner; they also
+// bound the spatial index (its pieces number about length / smallest radius)
+constexpr double kMaxVesselLength_m = 2.0;  // [m] control-polygon length of one vessel
+constexpr double kMinRadius_m = 1e-5;       // [m] 10 um
+
 // what to do when a radius exceeds the local radius of curvature
 enum class RadiusPolicy {
   reject,  // build fails with the vessel, control points and s named
