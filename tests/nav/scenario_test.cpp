@@ -9,6 +9,7 @@
 
 #include "cathlab/nav/engine.hpp"
 #include "cathlab/navio/catheter_json.hpp"
+#include "arch_reach.hpp"
 #include "fixtures.hpp"
 
 namespace cathlab::nav {
@@ -113,8 +114,14 @@ namespace {
 // measured when it was `cobra_c2`): from the right femoral sheath, push in 5 mm steps up the
 // iliac, abdominal and descending aorta, twist 3 rad to turn the head towards the arch's outer
 // wall, push on in 2 mm steps: the tip follows the access path vessel by vessel, crosses the arch
-// and enters a supra-aortic branch (the brachiocephalic trunk), and no step ever leaves the
-// catheter more than 0.1 mm outside the wall.
+// and enters a supra-aortic branch and engages it: 10 mm more push leave the tip in that branch,
+// past the ostium by more than the branch's radius and at least 5 mm deeper than at entry (it
+// follows the branch, not buckles back into the arch); no step ever leaves the catheter more than
+// 0.1 mm outside the wall.
+// Which of the three branches is not asserted: the wall is frictionless, so near a ridge between
+// two ostia the branch is set by the solver's path (measured: the brachiocephalic trunk with a
+// 120 mm fine head region, the left common carotid with 40 mm). A specific branch by a specific
+// manoeuvre is asserted over a window of the manoeuvre in arch_cobra_test.cpp.
 TEST(Arch, CobraFromFemoralEntersASupraAorticBranch) {
   auto sc = testing::scene(vessel::aortic_arch_scene(vessel::ArchType::I));
   const Settings s;
@@ -143,7 +150,21 @@ TEST(Arch, CobraFromFemoralEntersASupraAorticBranch) {
     if (v == "brachiocephalic_trunk" || v == "left_common_carotid" || v == "left_subclavian") branch = v;
   }
   EXPECT_EQ(at + 1, path.size());
-  EXPECT_EQ(branch, "brachiocephalic_trunk");
+  ASSERT_FALSE(branch.empty()) << "no supra-aortic branch by 560 mm";
+  const int b = sc->tree.find(branch);
+  const double s_ost = testing::ostium_s(sc->tree, b);
+  const double entry = testing::depth_past_ostium(sc->tree, b, s_ost, eng.report().tip_W);
+  for (int k = 0; k < 5; ++k) {
+    const StepReport& r = eng.step(2e-3, 0.0);
+    ASSERT_TRUE(r.ok) << "inserted " << r.inserted_m;
+    worst = std::max(worst, r.max_penetration_m);
+  }
+  const double depth = testing::depth_past_ostium(sc->tree, b, s_ost, eng.report().tip_W);
+  std::printf("entered %s %.1f mm past its ostium, %.1f mm 10 mm later, worst penetration %.4f mm\n", branch.c_str(),
+              entry * 1e3, depth * 1e3, worst * 1e3);
+  EXPECT_EQ(eng.tip_vessel(), b) << branch;
+  EXPECT_GT(depth, sc->tree.vessel(b).r_max_m) << branch;
+  EXPECT_GT(depth - entry, 5e-3) << branch;
   EXPECT_LE(worst, s.max_penetration_m);
 }
 
@@ -187,7 +208,7 @@ TEST(Arch, BerensteinFromFemoralReachesTheLeftSubclavian) {
 namespace cathlab::nav {
 namespace {
 
-// Model no more than the scene needs: the default model (1.5 mm elements over the 120 mm head,
+// Model no more than the scene needs: the default model (1.5 mm elements over the head + 10 mm,
 // graded to 3 mm along the shaft) against the full model (1.5 mm everywhere) on the arch, wide
 // Cobra (`cobra_c3`, measured when it was `cobra_c2`) pushed 400 mm from the femoral sheath
 // (through the iliac bends into the descending aorta): tips within 0.1 mm with a third fewer active nodes and less work (active nodes x Newton iterations,

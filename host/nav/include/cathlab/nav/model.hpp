@@ -56,7 +56,7 @@ struct Settings {
   double head_element_m = 1.5e-3; // [m] element length in the head region
   double tip_element_m = 0.25e-3; // [m] the last element: the wall potential is sampled at Gauss
                                   // points, so a free tip can poke out by ~0.2 of this length
-  double head_region_m = 0.12;    // [m] fine region behind the tip, at least; it always covers
+  double head_region_m = 0.04;    // [m] fine region behind the tip, at least; it always covers
                                   // the preformed head plus head_margin_m (where the catheter is
                                   // curved), so a longer head than this is fine all along
   double head_margin_m = 0.01;    // [m] fine length behind the preformed head
