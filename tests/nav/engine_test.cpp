@@ -60,6 +60,55 @@ TEST(Engine, StraightTubeTipFollowsInsertion) {
   EXPECT_NEAR(eng.report().tip_W.z(), sc->access.p_W.z() + 0.04, 1e-9);
 }
 
+// the insertion node stands for the material point at the access point (paper Sec. 2): it sits
+// on the access point, or (when the cut element would be shorter than the tip element) less
+// than a tip element inside it standing for its own material point; the cut element is exactly
+// the catheter between it and the next node, so in a straight tube the catheter stays
+// unstrained after pushes and pulls of any size (a wrong cut length or pre-move position would
+// strain it axially)
+TEST(Engine, InsertionNodeOnTheAccessPointWithItsElementCutToTheBody) {
+  auto sc = scene(vessel::straight_tube_scene(0.2, 0.004));
+  const Settings s = test_settings();
+  Engine eng(sc, testing::straight_catheter(0.3), s);
+  eng.reset(0.02, 0.0);
+  const Model& m = eng.model();
+  int cut = 0, own = 0;
+  auto check = [&](const char* what, int k) {
+    const State& st = eng.state();
+    const int f = eng.first_node();
+    const double ustar = m.catheter.length_m - eng.inserted_m();
+    const rod::Vec3 off = eng.positions()[f] - sc->access.p_W;
+    if (st.first_u_m == ustar) {
+      ++cut;
+      EXPECT_LT(off.norm(), 1e-12) << what << k;
+      EXPECT_NEAR(st.rodm.elem[f].length, m.u_node[f + 1] - ustar, 1e-15) << what << k;
+      EXPECT_LE(m.u_node[f], ustar + 1e-12) << what << k;  // the node's own point is not in the body
+      EXPECT_GE(m.u_node[f + 1] - ustar, s.tip_element_m) << what << k;
+    } else {
+      ++own;
+      EXPECT_EQ(st.first_u_m, m.u_node[f]) << what << k;
+      EXPECT_GE(m.u_node[f], ustar) << what << k;
+      EXPECT_LT(m.u_node[f] - ustar, s.tip_element_m) << what << k;
+      EXPECT_NEAR(off.dot(sc->access.dir_W.normalized()), m.u_node[f] - ustar, 1e-12) << what << k;
+      EXPECT_EQ(st.rodm.elem[f].length, m.rod.elem[f].length) << what << k;
+    }
+    for (int e = 0; e < m.rod.nelem(); ++e)
+      if (e != st.cut_elem) ASSERT_EQ(st.rodm.elem[e].length, m.rod.elem[e].length) << what << k << " element " << e;
+    EXPECT_LT(st.rod.elastic_energy, 1e-18) << what << k;  // [J]
+    EXPECT_NEAR(eng.report().tip_W.z(), sc->access.p_W.z() + eng.inserted_m(), 1e-9) << what << k;
+  };
+  for (int k = 0; k < 60; ++k) {
+    ASSERT_TRUE(eng.step(0.37e-3 + 0.011e-3 * k, 0.0).ok);
+    check("push ", k);
+  }
+  for (int k = 0; k < 40; ++k) {
+    ASSERT_TRUE(eng.step(-(0.53e-3 + 0.007e-3 * k), 0.0).ok);
+    check("pull ", k);
+  }
+  EXPECT_GT(cut, 50);
+  EXPECT_GT(own, 0);  // the short-cut rule was exercised
+}
+
 // the torus: a straight catheter pushed round a constant-curvature tube rides on the outer
 // wall, stays within the penetration limit, pushes on the wall, and never makes a NaN
 TEST(Engine, TorusStaysInsideWithContactForces) {

@@ -19,16 +19,19 @@ void save(State& st) {
   std::copy(d.rot.begin(), d.rot.end(), st.save_rot.begin());
   std::copy(d.spin.begin(), d.spin.end(), st.save_spin.begin());
   st.save_first = d.first;
+  st.save_first_u = st.first_u_m;
   st.save_inserted = st.inserted_m;
   st.save_twist = st.twist_rad;
 }
 
-void restore(State& st) {
+void restore(const Model& m, State& st) {
   rod::RodData& d = st.rod;
   std::copy(st.save_pos.begin(), st.save_pos.end(), d.pos.begin());
   std::copy(st.save_rot.begin(), st.save_rot.end(), d.rot.begin());
   std::copy(st.save_spin.begin(), st.save_spin.end(), d.spin.begin());
   d.first = st.save_first;
+  st.first_u_m = st.save_first_u;
+  set_insertion_element(m, st);
   st.inserted_m = st.save_inserted;
   st.twist_rad = st.save_twist;
   d.clamp_pos = d.pos[d.first];
@@ -48,6 +51,7 @@ Engine::Engine(std::shared_ptr<const Model> model) : model_(std::move(model)) {
   wall_ = std::make_unique<WallPotential>(m);
   const int nn = m.nnode();
   rod::make_data(m.rod, state_.rod);
+  state_.rodm = m.rod;
   state_.hint.assign(nn, vessel::Hint{});
   state_.wall_d.assign(nn, -1.0);
   state_.wall_n.assign(nn, rod::Vec3::UnitX());
@@ -89,7 +93,11 @@ const StepReport& Engine::reset(double inserted_m, double twist_rad) {
     st.hint[i] = vessel::Hint{};
     st.contact[i] = 0;
   }
-  d.first = m.first_for(ins0);
+  const Model::Insertion in = m.insertion_for(ins0);
+  d.first = in.first;
+  st.first_u_m = in.u_m;
+  set_insertion_element(m, st);
+  d.pos[d.first] = m.access_p + (in.u_m - ustar) * m.access_dir;
   d.clamp_pos = d.pos[d.first];
   d.clamp_rot = d.rot[d.first];
   st.inserted_m = ins0;
@@ -216,7 +224,7 @@ void Engine::run_to_target() {
         frac = std::min(full, 2.0 * frac);  // grow back after a difficult stretch
         continue;
       }
-      restore(st);
+      restore(m, st);
       ++rep.halvings;
       frac *= 0.5;
       if (frac < finest * (1.0 - 1e-9)) {
@@ -229,7 +237,7 @@ void Engine::run_to_target() {
         for (int i = st.rod.first; i < m.nnode() && finite; ++i)
           finite = st.rod.pos[i].allFinite() && st.rod.rot[i].allFinite();
         if (!finite || rep.max_penetration_m > cfg.max_penetration_m) {
-          restore(st);
+          restore(m, st);
           measure(m, st, *wall_);
         }
         rep.ok = false;

@@ -78,7 +78,7 @@ void measure(const Model& m, State& st, const WallPotential& wall) {
   for (int i = 0; i < f; ++i) st.wall_force[i].setZero();
   const Rule& r = rule(m.settings.gauss_points);
   for (int e = f; e < hi; ++e) {
-    const double rad = m.rod.elem[e].radius, l = m.rod.elem[e].length;
+    const double rad = st.rodm.elem[e].radius, l = st.rodm.elem[e].length;
     const rod::Vec3 mid = 0.5 * (d.pos[e] + d.pos[e + 1]);
     const double b = bound(mid, st.mid_p0[e], st.mid_d0[e]);
     if (b < -eps) {

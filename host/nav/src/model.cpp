@@ -78,6 +78,13 @@ int Model::first_for(double inserted_m) const {
   return std::clamp(f, 0, nnode() - 2);
 }
 
+Model::Insertion Model::insertion_for(double inserted_m) const {
+  const double ustar = catheter.length_m - inserted_m;
+  const int f = first_for(inserted_m);
+  if (u_node[f + 1] - ustar < settings.tip_element_m && f + 1 <= nnode() - 2) return {f + 1, u_node[f + 1]};
+  return {f, std::max(ustar, u_node[f])};
+}
+
 std::shared_ptr<const Model> make_model(std::shared_ptr<const vessel::Scene> scene, const CatheterDef& catheter,
                                         const Settings& settings) {
   if (!scene) throw Error("scene: missing");

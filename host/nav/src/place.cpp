@@ -80,13 +80,13 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
     case Placement::none:
       break;
     case Placement::rigid:
-      rod::place_rigidly(m.rod, d);
+      rod::place_rigidly(st.rodm, d);
       break;
     case Placement::tangential: {
       // elastic Hessian only: contact enters as the tangent-plane restriction
       const rod::ExternalPotential* pot = d.potential;
       d.potential = nullptr;
-      rod::assemble(m.rod, d, 1.0, true);
+      rod::assemble(st.rodm, d, 1.0, true);
       d.potential = pot;
       rod::BlockTridiag& k = d.hess;
       for (int i = lo; i <= hi; ++i) d.rhs[i].setZero();
@@ -121,11 +121,11 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
           const rod::ExternalPotential* keep = d.potential;
           d.potential = &wall;
           wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
-          const double e_trivial = rod::energy_at(m.rod, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
+          const double e_trivial = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
           apply_step(d, lo, hi);
           d.pos[f] = d.clamp_pos;
           d.rot[f] = d.clamp_rot;
-          const double e_placed = rod::energy_at(m.rod, d, 1.0, d.pos, d.rot, d.spin);
+          const double e_placed = rod::energy_at(st.rodm, d, 1.0, d.pos, d.rot, d.spin);
           d.potential = keep;
           if (!(e_placed <= e_trivial)) {
             for (int i = lo; i <= hi; ++i) {
@@ -161,7 +161,7 @@ bool move_rigidly_if_free(const Model& m, State& st, const WallPotential& wall) 
   }
   d.pos[f] = d.clamp_pos;
   d.rot[f] = d.clamp_rot;
-  return wall.certainly_free(d, m.rod);
+  return wall.certainly_free(d, st.rodm);
 }
 
 }  // namespace cathlab::nav

@@ -39,9 +39,9 @@ rod::Status relax_semi_implicit(const Model& m, State& st, WallPotential& wall) 
   int hint = 0;
   for (int it = 0; it < m.settings.penalty_iterations; ++it) {
     d.potential = nullptr;
-    rod::assemble(m.rod, d, 1.0, true);
+    rod::assemble(st.rodm, d, 1.0, true);
     d.potential = &wall;
-    const double e = rod::assemble(m.rod, d, 1.0, false);
+    const double e = rod::assemble(st.rodm, d, 1.0, false);
     if (!std::isfinite(e)) break;
     double res = 0.0;
     for (int i = lo; i <= hi; ++i) {
@@ -75,7 +75,7 @@ rod::Status relax_semi_implicit(const Model& m, State& st, WallPotential& wall) 
     }
     ++status.iterations;
   }
-  rod::assemble(m.rod, d, 1.0, false);
+  rod::assemble(st.rodm, d, 1.0, false);
   status.energy = d.elastic_energy + d.potential_energy;
   status.elastic_energy = d.elastic_energy;
   return status;
@@ -97,9 +97,9 @@ double residual(const Model& m, const rod::RodData& d, int lo, int hi) {
 // the positions, so one solve relaxes the stiff axial / shear modes that make plain Newton crawl
 // when the step turns elements a lot (the idea of the rod solver's trial re-solve). Overwrites
 // d.grad / d.hess; false if the position block is not positive definite.
-bool relax_positions(const Model& m, rod::RodData& d, WallPotential& wall, int lo, int hi) {
+bool relax_positions(const rod::RodModel& rm, rod::RodData& d, WallPotential& wall, int lo, int hi) {
   wall.begin_passes(d.first, std::clamp(d.gauss_points, 1, 4));
-  if (!std::isfinite(rod::assemble_at(m.rod, d, 1.0, true, d.trial_pos, d.trial_rot, d.trial_spin))) return false;
+  if (!std::isfinite(rod::assemble_at(rm, d, 1.0, true, d.trial_pos, d.trial_rot, d.trial_spin))) return false;
   for (int i = lo; i <= hi; ++i) {
     d.hess.diag[i].bottomRows<3>().setZero();
     d.hess.diag[i].rightCols<3>().setZero();
@@ -127,7 +127,7 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
   d.rot[f] = d.clamp_rot;
   // shift scales: the rod's global stiffness (EI/L^3 on positions, EI/L on rotations)
   const double sp = m.rod.force_scale / m.rod.length, sr = m.rod.torque_scale;
-  const double noise = std::max(so.tolerance, 1e3 * m.rod.residual_floor);
+  const double noise = std::max(so.tolerance, 1e3 * st.rodm.residual_floor);
   const double max_move = so.max_displacement_step * m.rod.length;
   double mu = 0.0, last_step = 1.0;
   double energy = 0.0;
@@ -138,7 +138,7 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
   for (;;) {
     if (!fresh) {
       wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
-      energy = rod::assemble(m.rod, d, 1.0, true);
+      energy = rod::assemble(st.rodm, d, 1.0, true);
       fresh = true;
       if (!std::isfinite(energy)) break;
       status.residual = residual(m, d, lo, hi);
@@ -211,13 +211,13 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
         d.trial_spin[i] += t * d.step[i].tail<3>();
       }
       wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
-      double et = rod::energy_at(m.rod, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
+      double et = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
       if (robust) {
         for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
-        bool better = relax_positions(m, d, wall, lo, hi);
+        bool better = relax_positions(st.rodm, d, wall, lo, hi);
         if (better) {
           wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
-          const double er = rod::energy_at(m.rod, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
+          const double er = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
           better = std::isfinite(er) && er <= et;
           if (better) et = er;
         }
@@ -255,7 +255,7 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
   }
   if (!fresh) {
     wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
-    rod::assemble(m.rod, d, 1.0, false);
+    rod::assemble(st.rodm, d, 1.0, false);
   }
   status.energy = d.elastic_energy + d.potential_energy + d.load_energy;
   status.elastic_energy = d.elastic_energy;

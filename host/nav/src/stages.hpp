@@ -11,6 +11,9 @@ namespace cathlab::nav {
 // returns the increment (translation, rotation) of the new insertion node
 rod::Vec6 feed(const Model& m, State& st, double inserted_m, double twist_rad);
 
+// st.rodm's insertion element for st.rod.first / st.first_u_m (and the previous one restored)
+void set_insertion_element(const Model& m, State& st);
+
 // guesses the configuration for the insertion increment x1 (predictor, paper eqs. 26-30, or
 // rigid/none); `old_first` is the insertion node before feed()
 void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const WallPotential& wall);

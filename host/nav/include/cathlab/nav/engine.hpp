@@ -41,6 +41,11 @@ struct StepReport {
 // the mutable per-run state (MuJoCo's mjData), sized once
 struct State {
   rod::RodData rod;
+  // the model's rod with the insertion element cut to its part in the body (model.hpp,
+  // "Insertion"): every assembly of this state uses this, not Model::rod
+  rod::RodModel rodm;
+  int cut_elem = -1;              // the element of rodm that differs from Model::rod, -1: none
+  double first_u_m = 0.0;         // [m] material coordinate the insertion node stands for
   double inserted_m = 0.0;        // [m]
   double twist_rad = 0.0;         // [rad]
   double target_inserted_m = 0.0;
@@ -71,6 +76,7 @@ struct State {
   std::vector<rod::Vec3> save_pos, save_spin;
   std::vector<rod::Mat3> save_rot;
   int save_first = 0;
+  double save_first_u = 0.0;
   double save_inserted = 0.0, save_twist = 0.0;
   StepReport report;
   long long warnings = 0;             // failed substeps at the finest subdivision

@@ -12,6 +12,17 @@
 //    the rotation that holds the catheter straight along the axis, rolled by the twist. Nodes
 //    below `first` are outside the patient and inactive. Pushing lowers `first` (elements fed in
 //    at the insertion node), pulling raises it; nothing is allocated.
+//  * Insertion (paper Sec. 2: "the insertion point on the catheter, located at the insertion
+//    position, is known"): the insertion node stands for the material point u* itself and sits
+//    on the access point; its element is cut to u_{first+1} - u*, the part in the body (State
+//    holds the rod with that one element's length and stiffness changed). Before session 3 the
+//    node was the material node behind the access point, so the element straddling the sheath
+//    tip was one straight element cantilevered from up to a shaft element (3 mm) behind it: the
+//    free length at the sheath exit was off by up to one element, with a period of one element
+//    in the push (measured: the tip 0.02 / 0.25 / 0.25 mm off the 1.5 mm model in 5 mm pushes of
+//    the Cobra C2 at 400 mm). A cut element shorter than the tip element is not made (its
+//    stiffness ~1/l^3 would be the stiffest in the rod): then the next node is the insertion
+//    node, standing for itself, clamped less than a tip element inside the access point.
 //  * The span from `first` to the sheath lies in a sheath tube (a half-infinite cylinder of
 //    radius catheter radius + sheath_clearance behind the access plane) joined to the vessel
 //    tree by the union rule (min of distances, paper eq. 11-12), so the wall potential there
@@ -124,6 +135,15 @@ struct Model {
   int nnode() const { return rod.nnode(); }
   // node `first` for an inserted length: last node with u <= L - inserted
   int first_for(double inserted_m) const;
+  // the insertion node for an inserted length and the material point it stands for (see
+  // "Insertion" in the design note): node first_for(...) standing for u* = L - inserted, whose
+  // element is cut to its part in the body; or, when that part would be shorter than the tip
+  // element, the next node standing for itself just inside the access point
+  struct Insertion {
+    int first = 0;
+    double u_m = 0.0;  // [m] material coordinate the insertion node stands for
+  };
+  Insertion insertion_for(double inserted_m) const;
 };
 
 // validates the catheter and settings (throws Error naming the field) and builds the rod
