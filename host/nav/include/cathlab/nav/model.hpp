@@ -8,8 +8,8 @@
 //    graded (ratio <= 1.5) to `shaft_element_m` along the shaft.
 //  * Insertion (eq. 24): the sheath sits at the scene's access point. With inserted length L_in
 //    the material point u* = L - L_in is at the sheath. The insertion node `first` is the last
-//    node with u <= u*: it is clamped on the sheath axis (u - u*) behind the access point, with
-//    the rotation that holds the catheter straight along the axis, rolled by the twist. Nodes
+//    node with u <= u* (see the next point for what it stands for): it is clamped with the
+//    rotation that holds the catheter straight along the axis, rolled by the twist. Nodes
 //    below `first` are outside the patient and inactive. Pushing lowers `first` (elements fed in
 //    at the insertion node), pulling raises it; nothing is allocated.
 //  * Insertion (paper Sec. 2: "the insertion point on the catheter, located at the insertion
