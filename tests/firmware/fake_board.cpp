@@ -97,10 +97,11 @@ const cathlab::fw::BoardInfo& board_info() { return fake::board().info; }
 std::uint32_t board_device_uid() { return fake::board().uid; }
 bool board_reset_was_watchdog() { return fake::board().watchdog_reset; }
 std::uint64_t board_time_us() { return fake::board().now_us; }
-void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler) {
+void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler, void* context) {
   auto& b = fake::board();
   b.period_us = b.armed_period_us = b.requested_period_us = period_us;
   b.handler = handler;
+  b.handler_context = context;
   ++b.timer_starts;
 }
 void board_sample_timer_set_period(std::uint32_t period_us) { fake::board().requested_period_us = period_us; }

@@ -22,6 +22,7 @@ struct Board {
   std::uint32_t armed_period_us{0};     // loaded into the timer at the next tick (ARR preload)
   std::uint32_t requested_period_us{0}; // set_period: armed by the next tick
   cathlab::fw::TickHandler handler{nullptr};
+  void* handler_context{nullptr};
   int timer_starts{0};
   std::uint32_t raw[cathlab::fw::kAxes]{};
   bool index[cathlab::fw::kAxes]{};
@@ -41,7 +42,7 @@ struct Board {
     const std::uint32_t ended = period_us;
     period_us = armed_period_us;
     armed_period_us = requested_period_us;
-    handler(now_us, ended);
+    handler(handler_context, now_us, ended);
   }
 };
 

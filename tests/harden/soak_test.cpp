@@ -99,10 +99,11 @@ TEST(Soak, UnplugReplugCyclesReconnectWithoutAJump) {
 }
 
 // several simulated rigs in one process, constructed, reset (power cycles) and replugged at once
-// on their own threads, as a bench with two rigs or a test suite does: each firmware's App::init
-// writes the firmware's process-wide tick pointer, which the simulated boards serialise (under
-// a -fsanitize=thread build this test is the race detector's witness); every rig still boots
-// and streams on its own
+// on their own threads, as a bench with two rigs or a test suite does. The firmware once kept a
+// process-wide pointer to its App for the tick interrupt, written at every boot: a data race
+// here (the board now hands the App to its tick handler as a context pointer, so there is no
+// such global; under a -fsanitize=thread build this test is the race detector's witness);
+// every rig boots and streams on its own
 TEST(Soak, SeveralSimulatedRigsBootAtOnce) {
   constexpr int kRigs = 4, kBoots = 20;
   std::vector<std::unique_ptr<rig::SimRig>> rigs(kRigs);

@@ -60,6 +60,7 @@ std::uint64_t time_extend_isr() { return g_time.on_tick(static_cast<std::uint16_
 
 // ---- sampling tick: TIM3 ----
 cathlab::fw::TickHandler g_tick = nullptr;
+void* g_tick_context = nullptr;
 std::uint32_t g_period_running = 1000, g_period_armed = 1000;
 volatile std::uint32_t g_period_requested = 1000;
 
@@ -103,7 +104,7 @@ extern "C" void TIM3_IRQHandler() {
     reg(TIM3 + TIM_ARR) = req - 1u;     // preloaded (ARPE): runs from the next update on
     g_period_armed = req;
   }
-  if (g_tick) g_tick(t, ended);
+  if (g_tick) g_tick(g_tick_context, t, ended);
 }
 
 extern "C" void EXTI0_IRQHandler() {
@@ -253,8 +254,9 @@ std::uint64_t board_time_us() {
   return g_time.now_us([] { return static_cast<std::uint16_t>(reg(TIM4 + TIM_CNT)); });
 }
 
-void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler) {
+void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler, void* context) {
   g_tick = handler;
+  g_tick_context = context;
   g_period_running = g_period_armed = period_us;
   g_period_requested = period_us;
   reg(TIM3 + TIM_PSC) = pinmap::kApb1TimerHz / 1000000u - 1u;

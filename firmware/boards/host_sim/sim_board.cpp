@@ -165,7 +165,7 @@ const cathlab::fw::BoardInfo& board_info() { return SimBoard::Impl::info(); }
 std::uint32_t board_device_uid() { return SimBoard::Impl::uid(); }
 bool board_reset_was_watchdog() { return false; }
 std::uint64_t board_time_us() { return SimBoard::Impl::time_us(); }
-void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler) {
+void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler, void*) {
   SimBoard::Impl::timer_start(period_us);
 }
 void board_sample_timer_set_period(std::uint32_t period_us) { SimBoard::Impl::timer_set(period_us); }

@@ -43,6 +43,7 @@ cathlab::fw::TimeExtender<std::uint32_t> g_time;
 std::uint64_t time_extend_isr() { return g_time.on_tick(reg(TIM2 + TIM_CNT)); }
 
 cathlab::fw::TickHandler g_tick = nullptr;
+void* g_tick_context = nullptr;
 std::uint32_t g_period_running = 1000, g_period_armed = 1000;
 volatile std::uint32_t g_period_requested = 1000;
 
@@ -64,7 +65,7 @@ extern "C" void SysTick_Handler() {
     cm::reg(cm::kSysTickLoad) = req * (kCpuHz / 1000000u) - 1u;
     g_period_armed = req;
   }
-  if (g_tick) g_tick(t, ended);
+  if (g_tick) g_tick(g_tick_context, t, ended);
 }
 
 extern "C" void USART1_IRQHandler() {
@@ -108,8 +109,9 @@ std::uint64_t board_time_us() {
   return g_time.now_us([] { return reg(TIM2 + TIM_CNT); });
 }
 
-void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler) {
+void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler, void* context) {
   g_tick = handler;
+  g_tick_context = context;
   g_period_running = g_period_armed = period_us;
   g_period_requested = period_us;
   cm::reg(cm::kScbShpr3) = (cm::reg(cm::kScbShpr3) & 0x00FFFFFFu) | (static_cast<std::uint32_t>(kPrioTick) << 24);

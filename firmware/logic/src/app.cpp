@@ -3,8 +3,9 @@
 namespace cathlab::fw {
 namespace {
 
-App* g_app = nullptr;  // the one App the board's timer interrupt reaches
-void tick_trampoline(std::uint64_t t_us, std::uint32_t period_us) { g_app->on_tick(t_us, period_us); }
+void tick_trampoline(void* app, std::uint64_t t_us, std::uint32_t period_us) {
+  static_cast<App*>(app)->on_tick(t_us, period_us);
+}
 
 }  // namespace
 
@@ -24,8 +25,7 @@ void App::init() {
   // the announcement (led by a delimiter, like every reply: the host's deframer starts clean)
   send_info();
 
-  g_app = this;
-  board_sample_timer_start(period_of_rate(rate_hz_), tick_trampoline);
+  board_sample_timer_start(period_of_rate(rate_hz_), tick_trampoline, this);
 }
 
 void App::on_tick(std::uint64_t t_us, std::uint32_t period_us) {

@@ -38,17 +38,6 @@ void validate(const SimDeviceConfig& c) {
 
 namespace {
 
-// the firmware's App::init records `this` in a process-wide pointer for the board's timer
-// interrupt (g_app in firmware/logic/src/app.cpp). The simulated board never takes that path (it
-// calls on_tick itself), but rigs booting at once on their own threads (construction, replug
-// with a power cycle, reset) would write the pointer concurrently: a data race. So every
-// power-on of a simulated board in this process goes through one lock.
-void power_on(fw::sim::SimBoard& board, TimeUs t_us) {
-  static std::mutex m;
-  std::lock_guard<std::mutex> lock(m);
-  board.power_on(t_us);
-}
-
 fw::sim::SimBoardConfig board_config(const SimDeviceConfig& c) {
   fw::sim::SimBoardConfig b;
   b.board_id = c.board_id;
@@ -66,7 +55,7 @@ SimFirmware::SimFirmware(const SimDeviceConfig& cfg) {
   board_ = std::make_unique<fw::sim::SimBoard>(
       board_config(cfg), [] { return std::size_t{1} << 20; },
       [this](const std::uint8_t* p, std::size_t n) { out_.insert(out_.end(), p, p + n); });
-  power_on(*board_, 0);
+  board_->power_on(0);
 }
 
 SimFirmware::~SimFirmware() = default;
@@ -101,7 +90,7 @@ void SimRig::boot(TimeUs now_us) {
   expected_seq_ = 0;
   tx_dropped_seen_ = 0;
   tx_decoder_.resync();
-  power_on(*board_, now_us);
+  board_->power_on(now_us);
   if (cfg_.device.rate_hz != fw::kDefaultRateHz) {
     // the configured rate, as a host would have set it
     wire::HostCommand c = cathlab_rig_HostCommand_init_zero;

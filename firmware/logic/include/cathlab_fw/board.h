@@ -28,7 +28,10 @@ struct BoardInfo {
 // interrupt, period_us the programmed length of the period that just ended. A period set with
 // board_sample_timer_set_period is armed by the next tick (the only writer of the reload
 // register, so there is no race with the running period) and runs from the tick after it.
-using TickHandler = void (*)(std::uint64_t t_us, std::uint32_t period_us);
+// `context` is the pointer handed to board_sample_timer_start: the handler reaches its owner
+// through it, so the logic keeps no process-wide pointer (several simulated boards in one host
+// process boot on their own threads).
+using TickHandler = void (*)(void* context, std::uint64_t t_us, std::uint32_t period_us);
 
 }  // namespace cathlab::fw
 
@@ -40,9 +43,9 @@ bool board_reset_was_watchdog();           // reset cause of this boot
 // free-running device time [us]; monotonic, 64-bit
 std::uint64_t board_time_us();
 
-// sampling timer: starts calling `handler` every period_us; set_period requests a new period
-// (in effect within two ticks, see TickHandler)
-void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler);
+// sampling timer: starts calling handler(context, ...) every period_us; set_period requests a
+// new period (in effect within two ticks, see TickHandler)
+void board_sample_timer_start(std::uint32_t period_us, cathlab::fw::TickHandler handler, void* context);
 void board_sample_timer_set_period(std::uint32_t period_us);
 
 // encoders, tick handler only: the hardware counter (low counter_bits bits are meaningful), and
