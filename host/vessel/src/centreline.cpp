@@ -85,19 +85,6 @@ Centreline Centreline::fit(const std::vector<Eigen::Vector3d>& p, const std::vec
   return cl;
 }
 
-CurvePoint Centreline::eval_segment(int seg, double s_m) const {
-  const Segment& sg = segments_[seg];
-  const double u = s_m - sg.s0;
-  CurvePoint cp;
-  cp.c = sg.a + u * (sg.b + u * (sg.c2 + u * sg.c3));
-  cp.dc = sg.b + u * (2.0 * sg.c2 + 3.0 * u * sg.c3);
-  cp.ddc = 2.0 * sg.c2 + 6.0 * u * sg.c3;
-  cp.r = sg.ra + u * (sg.rb + u * (sg.rc2 + u * sg.rc3));
-  cp.dr = sg.rb + u * (2.0 * sg.rc2 + 3.0 * u * sg.rc3);
-  cp.ddr = 2.0 * sg.rc2 + 6.0 * u * sg.rc3;
-  return cp;
-}
-
 Eigen::Vector3d Centreline::position(double s_m) const {
   const int k = segment_at(s_m);
   const Segment& sg = segments_[k];

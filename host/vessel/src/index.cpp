@@ -5,6 +5,8 @@
 #include <cassert>
 #include <cmath>
 #include <numeric>
+#include <utility>
+#include <vector>
 
 namespace cathlab::vessel::detail {
 
@@ -62,16 +64,18 @@ bool prunable(const Eigen::Vector3d& p, const Node& nd, double best) {
   return t < 0.0 || box_dist2(p, nd.lo, nd.hi) > t * t;
 }
 
-// g and its first two s-derivatives
+// g and its first two s-derivatives, with the curve point they came from
 struct GEval {
   double g, gp, gpp;
+  CurvePoint cp;
 };
 
-GEval eval_g(const Centreline& line, int seg, double s, const Eigen::Vector3d& p) {
-  const CurvePoint cp = line.eval_segment(seg, s);
+inline GEval eval_g(const Centreline& line, int seg, double s, const Eigen::Vector3d& p) {
+  GEval out;
+  out.cp = line.eval_segment(seg, s);
+  const CurvePoint& cp = out.cp;
   const Eigen::Vector3d e = p - cp.c;
   const double rho = e.norm();
-  GEval out;
   out.g = rho - cp.r;
   if (rho < 1e-15) {
     // p on the centreline: n is undefined, the distance term has a kink of slope |c'|
@@ -95,14 +99,62 @@ double piece_bound(const Eigen::Vector3d& p, const Piece& pc) {
 }
 
 // g and g' at a piece end from the stored end values (same numbers eval_g would produce)
-GEval end_g(const Eigen::Vector3d& c, const Eigen::Vector3d& dc, double r, double dr, const Eigen::Vector3d& p) {
+struct EndG {
+  double g, gp;
+};
+inline EndG end_g(const Eigen::Vector3d& c, const Eigen::Vector3d& dc, double r, double dr, const Eigen::Vector3d& p) {
   const Eigen::Vector3d e = p - c;
   const double rho = e.norm();
-  GEval out;
+  EndG out;
   out.g = rho - r;
   out.gp = rho < 1e-15 ? -dr : -Eigen::Vector3d(e / rho).dot(dc) - dr;
-  out.gpp = 0;
   return out;
+}
+
+// distance between two boxes (0 if they overlap)
+double box_box_dist(const Eigen::Vector3d& lo1, const Eigen::Vector3d& hi1, const Eigen::Vector3d& lo2,
+                    const Eigen::Vector3d& hi2) {
+  return (lo2 - hi1).cwiseMax(lo1 - hi2).cwiseMax(0.0).norm();
+}
+
+// near list of piece i (see Index): candidates from the hierarchy, the nearest kMaxNear kept
+// and reach lowered to the first one left out, so that a junction's crowd stays a short list
+void build_near(Index& ix, int i, std::vector<std::pair<double, int>>& cand) {
+  // reach in radii of the piece: a point up to ~r/2 outside the wall of the hinted piece is
+  // still proven (its g + dist(p, box) stays below 2 r)
+  constexpr double kReach = 2.0;
+  constexpr int kMaxNear = 24;
+  const Piece& pc = ix.pieces[i];
+  double reach = kReach * pc.r_max;
+  cand.clear();
+  int stack[128];
+  int top = 0;
+  stack[top++] = 0;
+  while (top > 0) {
+    const Node& nd = ix.nodes[stack[--top]];
+    if (box_box_dist(pc.lo, pc.hi, nd.lo, nd.hi) - nd.r_max >= reach) continue;
+    if (nd.count > 0) {
+      for (int k = nd.first; k < nd.first + nd.count; ++k) {
+        const int j = ix.order[k];
+        if (j == i) continue;
+        const Piece& pj = ix.pieces[j];
+        const double key = box_box_dist(pc.lo, pc.hi, pj.lo, pj.hi) - pj.r_max;
+        if (key < reach) cand.emplace_back(key, j);
+      }
+      continue;
+    }
+    assert(top + 2 <= 128);
+    stack[top++] = nd.left;
+    stack[top++] = nd.right;
+  }
+  std::sort(cand.begin(), cand.end());
+  if (static_cast<int>(cand.size()) > kMaxNear) {
+    reach = cand[kMaxNear].first;
+    while (!cand.empty() && cand.back().first >= reach) cand.pop_back();
+  }
+  ix.reach[i] = reach;
+  for (const auto& c : cand) ix.near.push_back(c.second);
+  ix.near_first[i + 1] = static_cast<int>(ix.near.size());
 }
 
 }  // namespace
@@ -169,6 +221,11 @@ Index Index::build(const std::vector<Vessel>& vessels) {
   ix.nodes.reserve(2 * ix.pieces.size() + 1);
   ix.nodes.emplace_back();
   if (!ix.pieces.empty()) build_node(ix, 0, 0, static_cast<int>(ix.pieces.size()));
+  const int np = static_cast<int>(ix.pieces.size());
+  ix.near_first.assign(np + 1, 0);
+  ix.reach.assign(np, -INFINITY);
+  std::vector<std::pair<double, int>> cand;
+  for (int i = 0; i < np; ++i) build_near(ix, i, cand);
   return ix;
 }
 
@@ -184,8 +241,8 @@ Foot foot_on_piece(const Centreline& line, const Piece& pc, int vessel, const Ei
   Foot f;
   f.vessel = vessel;
   f.seg = pc.seg;
-  const GEval a = end_g(pc.a, pc.dc0, pc.r0, pc.dr0, p);
-  const GEval b = end_g(pc.b, pc.dc1, pc.r1, pc.dr1, p);
+  const EndG a = end_g(pc.a, pc.dc0, pc.r0, pc.dr0, p);
+  const EndG b = end_g(pc.b, pc.dc1, pc.r1, pc.dr1, p);
   if (a.gp >= 0.0 || b.gp <= 0.0) {
     // no bracketed stationary point: the minimum of a unimodal stretch is an end
     f.endpoint = true;
@@ -214,21 +271,13 @@ Foot foot_on_piece(const Centreline& line, const Piece& pc, int vessel, const Ei
   }
   f.s = s;
   f.g = e.g;
+  f.has_cp = true;
+  f.cp = e.cp;
   return f;
 }
 
-Foot nearest(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::Vector3d& p, const Hint* hint) {
-  Foot best;
-  best.g = INFINITY;
-  best.vessel = INT32_MAX;
-  best.s = INFINITY;
-  if (ix.pieces.empty()) return best;
-  int hinted = -1;
-  if (hint && hint->vessel >= 0 && hint->vessel < static_cast<int>(vessels.size())) {
-    hinted = ix.piece_at(hint->vessel, hint->s_m);
-    const Foot f = foot_on_piece(vessels[hint->vessel].line, ix.pieces[hinted], hint->vessel, p);
-    if (better(f, best)) best = f;
-  }
+Foot nearest_descent(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::Vector3d& p, Foot best,
+                     int skip) {
   // depth-first traversal with an explicit stack, nearer child first; a node is pruned only
   // if its bound strictly exceeds the best g, so ties stay in play for the (g, vessel, s) order
   int stack[128];
@@ -240,7 +289,7 @@ Foot nearest(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::V
     if (nd.count > 0) {
       for (int i = nd.first; i < nd.first + nd.count; ++i) {
         const int pi = ix.order[i];
-        if (pi == hinted) continue;  // already evaluated, identically
+        if (pi == skip) continue;  // already evaluated, identically
         const Piece& pc = ix.pieces[pi];
         if (piece_bound(p, pc) > best.g) continue;
         const Foot f = foot_on_piece(vessels[pc.vessel].line, pc, pc.vessel, p);
@@ -261,6 +310,42 @@ Foot nearest(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::V
     }
   }
   return best;
+}
+
+bool nearest_near(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::Vector3d& p, int hinted,
+                  Foot& best) {
+  const Piece& hp = ix.pieces[hinted];
+  const Foot fh = foot_on_piece(vessels[hp.vessel].line, hp, hp.vessel, p);
+  if (better(fh, best)) best = fh;
+  // every piece off the near list has g >= reach - dist(p, box); if that lies strictly above
+  // the best g found here (which only falls while the list is scanned, so one test before it
+  // suffices), the winner is among the hinted piece and its list. The margin covers the
+  // rounding of the boxes' distances (~1e-16 of the coordinates)
+  const double t = std::sqrt(box_dist2(p, hp.lo, hp.hi));
+  const double margin = 1e-9 + 1e-12 * p.cwiseAbs().maxCoeff();
+  if (!(best.g + t < ix.reach[hinted] - margin)) return false;
+  for (int k = ix.near_first[hinted]; k < ix.near_first[hinted + 1]; ++k) {
+    const Piece& pc = ix.pieces[ix.near[k]];
+    if (piece_bound(p, pc) > best.g) continue;  // strictly: a tie stays in play, as in the descent
+    const Foot f = foot_on_piece(vessels[pc.vessel].line, pc, pc.vessel, p);
+    if (better(f, best)) best = f;
+  }
+  return true;
+}
+
+Foot nearest(const std::vector<Vessel>& vessels, const Index& ix, const Eigen::Vector3d& p, const Hint* hint) {
+  Foot best;
+  best.g = INFINITY;
+  best.vessel = INT32_MAX;
+  best.s = INFINITY;
+  if (ix.pieces.empty()) return best;
+  if (!hint || hint->vessel < 0 || hint->vessel >= static_cast<int>(vessels.size()))
+    return nearest_descent(vessels, ix, p, best, -1);
+  // the hinted piece first: its near list if the reach proves it, else the descent with its
+  // foot as the first bound
+  const int hinted = ix.piece_at(hint->vessel, hint->s_m);
+  if (nearest_near(vessels, ix, p, hinted, best)) return best;
+  return nearest_descent(vessels, ix, p, best, hinted);
 }
 
 Foot nearest_on_vessel(const std::vector<Vessel>& vessels, const Index& ix, int vessel, const Eigen::Vector3d& p) {

@@ -42,7 +42,8 @@ WallQuery Tree::query(const Eigen::Vector3d& p_W, double catheter_radius_m, cons
   }
   const detail::Foot f = detail::nearest(vessels_, *index_, p_W, hint);
   const Vessel& v = vessels_[f.vessel];
-  const CurvePoint cp = v.line.eval_segment(f.seg, f.s);
+  // an interior foot carries the Newton solve's last evaluation, which is at f.s
+  const CurvePoint cp = f.has_cp ? f.cp : v.line.eval_segment(f.seg, f.s);
   const Eigen::Vector3d e = p_W - cp.c;
   const double rho = e.norm();
   out.vessel = f.vessel;

@@ -5,8 +5,10 @@
 //   valgrind --tool=callgrind --toggle-collect='*run_steps*' build/bench/nav_icount arch80 50
 // Prints per-step means of Newton iterations, substeps, halvings and the last tip position (so
 // two builds can be compared for the same answer).
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <memory>
 #include <string>
 
@@ -40,11 +42,37 @@ std::unique_ptr<nav::Engine> make(const std::string& which, const nav::Settings&
   return bench::make_arch_engine(which == "arch150" ? 0.15 : 0.08, base);
 }
 
+// FNV-1a over the bytes of the final state and report (--digest): two builds that print the same
+// digest reached bit-identical states, not only the same tip to the printed digit
+struct Digest {
+  uint64_t h = 1469598103934665603ull;
+  void add(const void* p, size_t n) {
+    const auto* b = static_cast<const unsigned char*>(p);
+    for (size_t i = 0; i < n; ++i) h = (h ^ b[i]) * 1099511628211ull;
+  }
+  void add(double x) { add(&x, sizeof x); }
+};
+
+uint64_t digest(const nav::Engine& eng) {
+  Digest d;
+  for (const auto& p : eng.positions()) d.add(p.data(), 3 * sizeof(double));
+  for (const auto& r : eng.rotations()) d.add(r.data(), 9 * sizeof(double));
+  for (const auto& f : eng.wall_force()) d.add(f.data(), 3 * sizeof(double));
+  const nav::StepReport& r = eng.report();
+  d.add(r.max_penetration_m);
+  d.add(r.max_wall_force_n);
+  d.add(r.total_wall_force_n);
+  d.add(r.residual);
+  d.add(static_cast<double>(r.contact_nodes));
+  d.add(static_cast<double>(r.tip_vessel));
+  return d.h;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   if (argc < 3) {
-    std::fprintf(stderr, "usage: nav_icount arch80|arch150|full1m STEPS [--tangential|--predictor] [--plain N] [--no-rigid] [--push]\n");
+    std::fprintf(stderr, "usage: nav_icount arch80|arch150|full1m STEPS [--tangential|--predictor] [--plain N] [--no-rigid] [--push] [--digest]\n");
     return 2;
   }
   const std::string which = argv[1];
@@ -54,7 +82,7 @@ int main(int argc, char** argv) {
     return 2;
   }
   nav::Settings base;
-  bool alternate = true;
+  bool alternate = true, show_digest = false;
   for (int i = 3; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--tangential") base.placement = nav::Placement::tangential;
@@ -62,6 +90,7 @@ int main(int argc, char** argv) {
     else if (a == "--plain" && i + 1 < argc) base.plain_newton_iterations = std::atoi(argv[++i]);
     else if (a == "--no-rigid") base.rigid_when_free = false;
     else if (a == "--push") alternate = false;
+    else if (a == "--digest") show_digest = true;
     else {
       std::fprintf(stderr, "nav_icount: unknown option %s\n", a.c_str());
       return 2;
@@ -76,5 +105,6 @@ int main(int argc, char** argv) {
               which.c_str(), n, double(t.iterations) / n, double(t.substeps) / n, t.halvings, t.not_ok,
               eng->node_count() - eng->first_node(), t.worst_s * 1e3, r.tip_W.x() * 1e3, r.tip_W.y() * 1e3,
               r.tip_W.z() * 1e3);
+  if (show_digest) std::printf("digest %016llx\n", static_cast<unsigned long long>(digest(*eng)));
   return 0;
 }

@@ -43,8 +43,20 @@ class Centreline {
                         const std::optional<Eigen::Vector3d>& tangent_start = std::nullopt,
                         const std::optional<Eigen::Vector3d>& tangent_end = std::nullopt);
 
-  // evaluation on one segment (s may lie slightly outside it: the cubic is extrapolated)
-  CurvePoint eval_segment(int seg, double s_m) const;
+  // evaluation on one segment (s may lie slightly outside it: the cubic is extrapolated);
+  // inline, because the wall query's Newton solve calls it in its inner loop
+  CurvePoint eval_segment(int seg, double s_m) const {
+    const Segment& sg = segments_[seg];
+    const double u = s_m - sg.s0;
+    CurvePoint cp;
+    cp.c = sg.a + u * (sg.b + u * (sg.c2 + u * sg.c3));
+    cp.dc = sg.b + u * (2.0 * sg.c2 + 3.0 * u * sg.c3);
+    cp.ddc = 2.0 * sg.c2 + 6.0 * u * sg.c3;
+    cp.r = sg.ra + u * (sg.rb + u * (sg.rc2 + u * sg.rc3));
+    cp.dr = sg.rb + u * (2.0 * sg.rc2 + 3.0 * u * sg.rc3);
+    cp.ddr = 2.0 * sg.rc2 + 6.0 * u * sg.rc3;
+    return cp;
+  }
   // evaluation at s, clamped to [0, s_end]
   CurvePoint eval(double s_m) const { return eval_segment(segment_at(s_m), s_m); }
   Eigen::Vector3d position(double s_m) const;
