@@ -99,12 +99,13 @@ void measure(const Model& m, State& st, const WallPotential& wall) {
     // nodal wall forces only where the element can reach the wall: every point of the element
     // is within l/2 of an end or the midpoint, so if all three are deeper than l/2 it is free
     if (std::max({st.wall_d[e], st.wall_d[e + 1], st.mid_d[e]}) < -0.5 * l) continue;
-    const vessel::Hint* h = st.hint[e].vessel >= 0 ? &st.hint[e] : nullptr;
+    // through the wall's material slots: a sample they prove inside has exactly zero gradient
+    // (what the query would return), so it needs no query
     for (int g = 0; g < r.n; ++g) {
       const double s = r.x[g], wl = r.w[g] * l;
-      wall.query((1.0 - s) * d.pos[e] + s * d.pos[e + 1], rad, h, w);
-      st.wall_force[e] -= wl * (1.0 - s) * w.gradient;
-      st.wall_force[e + 1] -= wl * s * w.gradient;
+      const rod::Vec3 grad = wall.force_gradient(e, g, r.n, (1.0 - s) * d.pos[e] + s * d.pos[e + 1], rad);
+      st.wall_force[e] -= wl * (1.0 - s) * grad;
+      st.wall_force[e + 1] -= wl * s * grad;
     }
   }
   double fmax = 0.0, fsum = 0.0;

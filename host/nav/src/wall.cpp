@@ -1,6 +1,7 @@
 // wall — vessel tree query joined with the sheath tube.
 #include "wall.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cathlab::nav {
@@ -18,6 +19,40 @@ bool WallPotential::in_sheath(const rod::Vec3& p, double radius) const {
   if (a >= 0.0) return false;
   const rod::Vec3 lat = rel - a * m_.access_dir;
   return lat.norm() + radius - m_.sheath_radius_m < -1e-9;
+}
+
+void WallPotential::refresh_foot(Slot& sl, const WallSample& w) const {
+  sl.foot = false;
+  if (w.vessel < 0) return;
+  const vessel::Centreline& line = m_.scene->tree.vessel(w.hint.vessel).line;
+  sl.seg = line.segment_at(w.hint.s_m);
+  const rod::Vec3 dc = line.eval_segment(sl.seg, w.hint.s_m).dc;
+  const double dc2 = dc.squaredNorm();
+  if (!(dc2 > 0.0)) return;
+  sl.t = dc / dc2;
+  sl.foot = true;
+}
+
+bool WallPotential::in_ball(const Slot& sl, const rod::Vec3& p, double radius) const {
+  const vessel::Centreline& line = m_.scene->tree.vessel(sl.hint.vessel).line;
+  const double s = std::clamp(sl.hint.s_m + (p - sl.p).dot(sl.t), 0.0, line.s_end());
+  // the slot's segment while s stays on it (no search); never extrapolated: c(s) must be on the curve
+  const vessel::Segment& sg = line.segment(sl.seg);
+  const int seg = (s >= sg.s0 && s <= sg.s0 + sg.h) ? sl.seg : line.segment_at(s);
+  const vessel::CurvePoint cp = line.eval_segment(seg, s);
+  // D(p) <= |p - c(s)| - r(s) + R: the ball B(c(s), r(s)) is part of the tube
+  return (p - cp.c).norm() - cp.r + radius < -1e-9 - 1e-12;
+}
+
+rod::Vec3 WallPotential::force_gradient(int e, int g, int gauss, const rod::Vec3& p, double radius) const {
+  Slot& sl = slots_[static_cast<size_t>(e * gauss + g) % slots_.size()];
+  if (certainly_inside(sl, p, radius)) {
+    ++skipped;
+    return rod::Vec3::Zero();
+  }
+  WallSample w;
+  query_into(sl, p, radius, w);
+  return w.gradient;
 }
 
 void WallPotential::query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const {

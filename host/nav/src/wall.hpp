@@ -22,7 +22,14 @@ struct WallSample {
 // Cost: a tree query is ~1 us, and most of the catheter sits well inside the lumen. The union
 // distance is 1-Lipschitz in p (a minimum over s of |p - c(s)| - r(s), each 1-Lipschitz), so a
 // sample whose cached exact distance d0 at p0 satisfies d0 + |p - p0| < 0 is certainly inside
-// and its potential is exactly zero: no query. Slots are per material sample, element e's Gauss
+// and its potential is exactly zero: no query. A second bound survives sliding along the
+// vessel, which the Lipschitz one does not (a catheter pushed along a tube moves 0.5 mm per step
+// and used to lose it every few steps): every ball B(c(s), r(s)) of a vessel lies in the union,
+// so D(p) <= |p - c(s')| - r(s') + R for ANY s' of any vessel; we take s' = s0 + (p - p0).t0
+// (s0 the slot's last foot, t0 = c'(s0)/|c'(s0)|^2, clamped to the vessel), one centreline
+// evaluation. Both bounds only ever replace a query whose answer would be "inside": zero
+// potential, force and stiffness, so every result is bit-identical to querying (the sphere
+// bound's margin, 1e-12 m beyond the -1e-9 m of certainly_free, dwarfs its rounding). Slots are per material sample, element e's Gauss
 // point g in slot e * gauss + g (the rod asks elements first..n-1, Gauss points in order, the
 // same count in every pass), so a slot is the same material point across substeps and feeds; a
 // wrong slot would only make the bound fail. Behind the access plane the union is at most the
@@ -41,6 +48,9 @@ class WallPotential final : public rod::ExternalPotential {
   // true if every Gauss sample of the active rod is certainly inside (zero potential), from the
   // cached bounds and the sheath alone: no tree query
   bool certainly_free(const rod::RodData& d, const rod::RodModel& rod) const;
+  // the wall gradient at the element's Gauss sample g of `gauss` (measure's nodal forces): zero
+  // without a query where the slot's bounds prove the sample inside, as the query would say
+  rod::Vec3 force_gradient(int e, int g, int gauss, const rod::Vec3& p, double radius) const;
   // sample with an explicit hint (per-node queries)
   void query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const;
   // rod's interface: warm-started by the previous sample (the rod asks along the catheter)
@@ -48,7 +58,7 @@ class WallPotential final : public rod::ExternalPotential {
   void set_alpha(double alpha) { opt_.alpha = alpha; }
   double alpha() const { return opt_.alpha; }
   mutable long long queries = 0;  // tree queries made
-  mutable long long skipped = 0;  // samples answered by the bound
+  mutable long long skipped = 0;  // samples answered by the bounds
 
  private:
   const Model& m_;
@@ -57,15 +67,21 @@ class WallPotential final : public rod::ExternalPotential {
     rod::Vec3 p = rod::Vec3::Zero();
     double d = 0.0;
     vessel::Hint hint;
-    bool valid = false;
+    rod::Vec3 t = rod::Vec3::Zero();  // c'(s0) / |c'(s0)|^2 at the hint's foot s0 [-]
+    int seg = 0;                      // centreline segment holding s0
+    bool valid = false;               // p, d: an exact tree distance (not behind the access plane)
+    bool foot = false;                // hint, t: the tree's foot at p
   };
   // behind the access plane and inside the sheath lumen: the union distance is < 0
   bool in_sheath(const rod::Vec3& p, double radius) const;
   // the slot's cached distance plus the move bounds the distance at p below zero (1-Lipschitz),
   // or p is in the sheath: certainly inside, no tree query
   bool certainly_inside(const Slot& sl, const rod::Vec3& p, double radius) const {
-    return (sl.valid && sl.d + (p - sl.p).norm() < -1e-9) || in_sheath(p, radius);
+    return (sl.valid && sl.d + (p - sl.p).norm() < -1e-9) || in_sheath(p, radius) ||
+           (sl.foot && in_ball(sl, p, radius));
   }
+  // the sphere bound above: p inside the ball of the slot's vessel at the slid parameter
+  bool in_ball(const Slot& sl, const rod::Vec3& p, double radius) const;
   // the exact query at p, refreshing the slot (samples behind the access plane are not cached:
   // the sheath joins the union only there)
   void query_into(Slot& sl, const rod::Vec3& p, double radius, WallSample& w) const {
@@ -74,7 +90,9 @@ class WallPotential final : public rod::ExternalPotential {
     sl.p = p;
     sl.d = w.d;
     if (w.vessel >= 0) sl.hint = w.hint;
+    refresh_foot(sl, w);
   }
+  void refresh_foot(Slot& sl, const WallSample& w) const;
   mutable std::vector<Slot> slots_;  // (4 * nnode)
   int m_nnode_ = 0;
   mutable int cursor_ = 0, per_pass_ = 1, gauss_ = 1, base_ = 0;
