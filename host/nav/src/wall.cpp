@@ -33,7 +33,7 @@ void WallPotential::refresh_foot(Slot& sl, const WallSample& w) const {
   sl.foot = true;
 }
 
-bool WallPotential::in_ball(const Slot& sl, const rod::Vec3& p, double radius) const {
+bool WallPotential::in_ball(Slot& sl, const rod::Vec3& p, double radius) const {
   const vessel::Centreline& line = m_.scene->tree.vessel(sl.hint.vessel).line;
   const double s = std::clamp(sl.hint.s_m + (p - sl.p).dot(sl.t), 0.0, line.s_end());
   // the slot's segment while s stays on it (no search); never extrapolated: c(s) must be on the curve
@@ -41,7 +41,16 @@ bool WallPotential::in_ball(const Slot& sl, const rod::Vec3& p, double radius) c
   const int seg = (s >= sg.s0 && s <= sg.s0 + sg.h) ? sl.seg : line.segment_at(s);
   const vessel::CurvePoint cp = line.eval_segment(seg, s);
   // D(p) <= |p - c(s)| - r(s) + R: the ball B(c(s), r(s)) is part of the tube
-  return (p - cp.c).norm() - cp.r + radius < -1e-9 - 1e-12;
+  const double b = (p - cp.c).norm() - cp.r + radius;
+  if (!(b < -1e-9 - 1e-12)) return false;
+  const double dc2 = cp.dc.squaredNorm();
+  sl.p = p;
+  sl.d = b;
+  sl.valid = true;
+  sl.hint.s_m = s;
+  sl.seg = seg;
+  if (dc2 > 0.0) sl.t = cp.dc / dc2;
+  return true;
 }
 
 rod::Vec3 WallPotential::force_gradient(int e, int g, int gauss, const rod::Vec3& p, double radius) const {

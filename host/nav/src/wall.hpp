@@ -69,19 +69,21 @@ class WallPotential final : public rod::ExternalPotential {
     vessel::Hint hint;
     rod::Vec3 t = rod::Vec3::Zero();  // c'(s0) / |c'(s0)|^2 at the hint's foot s0 [-]
     int seg = 0;                      // centreline segment holding s0
-    bool valid = false;               // p, d: an exact tree distance (not behind the access plane)
+    bool valid = false;               // d >= the tree distance at p (exact, or a ball's bound)
     bool foot = false;                // hint, t: the tree's foot at p
   };
   // behind the access plane and inside the sheath lumen: the union distance is < 0
   bool in_sheath(const rod::Vec3& p, double radius) const;
   // the slot's cached distance plus the move bounds the distance at p below zero (1-Lipschitz),
   // or p is in the sheath: certainly inside, no tree query
-  bool certainly_inside(const Slot& sl, const rod::Vec3& p, double radius) const {
+  bool certainly_inside(Slot& sl, const rod::Vec3& p, double radius) const {
     return (sl.valid && sl.d + (p - sl.p).norm() < -1e-9) || in_sheath(p, radius) ||
            (sl.foot && in_ball(sl, p, radius));
   }
-  // the sphere bound above: p inside the ball of the slot's vessel at the slid parameter
-  bool in_ball(const Slot& sl, const rod::Vec3& p, double radius) const;
+  // the sphere bound above: p inside the ball of the slot's vessel at the slid parameter; if so
+  // the slot moves to p with that ball's value (an upper bound on the tree distance is all the
+  // Lipschitz test needs) and the slid foot, so the next nearby sample takes the cheap test
+  bool in_ball(Slot& sl, const rod::Vec3& p, double radius) const;
   // the exact query at p, refreshing the slot (samples behind the access plane are not cached:
   // the sheath joins the union only there)
   void query_into(Slot& sl, const rod::Vec3& p, double radius, WallSample& w) const {
