@@ -326,7 +326,10 @@ bool nearest_near(const std::vector<Vessel>& vessels, const Index& ix, const Eig
   if (!(best.g + t < ix.reach[hinted] - margin)) return false;
   for (int k = ix.near_first[hinted]; k < ix.near_first[hinted + 1]; ++k) {
     const Piece& pc = ix.pieces[ix.near[k]];
-    if (piece_bound(p, pc) > best.g) continue;  // strictly: a tie stays in play, as in the descent
+    // box first (no root), then the chord; strictly: a tie stays in play, as in the descent
+    const double tb = best.g + pc.r_max;
+    if (tb < 0.0 || box_dist2(p, pc.lo, pc.hi) > tb * tb) continue;
+    if (piece_bound(p, pc) > best.g) continue;
     const Foot f = foot_on_piece(vessels[pc.vessel].line, pc, pc.vessel, p);
     if (better(f, best)) best = f;
   }
