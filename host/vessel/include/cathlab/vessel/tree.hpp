@@ -16,10 +16,12 @@
 //    the nearest tube" of Section 3.2. D is a minimum of continuous functions, so the potential
 //    P = alpha/2 max(D, 0)^2 (eq. 4) is continuous everywhere, also on surfaces equidistant from
 //    two branches (there its gradient has a kink, as any union's has).
-//  * Deterministic rule: the winning foot point is the minimum of (g, vessel index, s) in
-//    lexicographic order over all candidate pieces; each piece's foot point is computed from a
-//    fixed start that depends on the piece only, never on the hint or on the search order. The
-//    hint only tightens the pruning bound, so results are bit-identical with and without it.
+//  * Deterministic rule: the winning foot point is the minimum of (g, vessel index, s, segment)
+//    in lexicographic order over ALL pieces (the segment settles the one tie left, a shared
+//    segment knot); each piece's foot point is computed from a fixed start that depends on the
+//    piece only, never on the hint or on the search order. Any search that skips only pieces
+//    whose lower bound lies strictly above the best g so far returns that same minimum, so
+//    results are bit-identical with and without a hint, and whichever path answers.
 //  * Gradient (eq. 5) alpha d n, n = (p - q)/|p - q|. Hessian: eq. 6 is the Hessian with q held
 //    fixed; it is not the derivative of eq. 5 once q moves along a curved or straight centreline
 //    (eq. 6 puts alpha d/|p-q| along the tangent, the true value there is smaller). We return the
@@ -32,6 +34,16 @@
 //    bounding-volume hierarchy over the pieces gives the lower bound g >= dist(p, box) - r_max,
 //    so a best-first branch and bound visits only the pieces near p: cost grows like log(pieces)
 //    and the pieces near p, not with the tree size.
+//  * Hinted fast path (a solver's material points ask again and again near their last answer):
+//    at build every piece i gets a near list, the pieces j with dist(box_i, box_j) - r_max_j
+//    below a reach rho_i (2 r_max_i, lowered so that at most 24 are listed), found through the
+//    hierarchy. For any p every unlisted piece has g >= rho_i - dist(p, box_i) (triangle
+//    inequality). A hinted query solves the hinted piece; if its g + dist(p, box_i) lies below
+//    rho_i (less a 1e-9 m rounding margin) only the listed pieces can compete, and they are
+//    scanned with the same strict bounds as the descent; otherwise the descent runs, seeded with
+//    the hinted foot. Both return the minimum of the rule above, so a stale or wrong hint costs
+//    only the descent. A cache of answers by material point was the alternative; it could
+//    only answer repeated points bit-identically, and the solver's points always move.
 //  * Validity (checked at build, not in the solver): r(s) kappa(s) < 1 (radius below the radius
 //    of curvature, eq. 7's condition) and |dr/ds| < 1; a child's first point inside its parent.
 #pragma once
@@ -95,7 +107,8 @@ struct Vessel {
   double max_r_kappa = 0;    // largest r(s) kappa(s) along the vessel [-]
 };
 
-// warm start for a query: the vessel and parameter of a previous answer near this point
+// warm start for a query: the vessel and parameter of a previous answer near this point. With
+// it the query usually skips the tree descent (see the design note); the answer never depends on it
 struct Hint {
   int vessel = -1;
   double s_m = 0;
