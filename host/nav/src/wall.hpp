@@ -29,10 +29,10 @@ struct WallSample {
 // (s0 the slot's last foot, t0 = c'(s0)/|c'(s0)|^2, clamped to the vessel), one centreline
 // evaluation. Both bounds only ever replace a query whose answer would be "inside": zero
 // potential, force and stiffness, so every result is bit-identical to querying (the sphere
-// bound's margin, 1e-12 m beyond the -1e-9 m of certainly_free, dwarfs its rounding). Slots are per material sample, element e's Gauss
-// point g in slot e * gauss + g (the rod asks elements first..n-1, Gauss points in order, the
-// same count in every pass), so a slot is the same material point across substeps and feeds; a
-// wrong slot would only make the bound fail. Behind the access plane the union is at most the
+// bound's margin, 1e-12 m beyond the -1e-9 m of certainly_free, dwarfs its rounding).
+// Slots are per material sample, element e's Gauss point g in slot e * gauss + g (the rod asks
+// elements first..n-1, Gauss points in order, the same count in every pass), so a slot is the
+// same material point across substeps and feeds; a wrong slot would only make a bound fail. Behind the access plane the union is at most the
 // sheath's distance, so a sample inside the sheath lumen is zero without a tree query.
 class WallPotential final : public rod::ExternalPotential {
  public:
@@ -75,7 +75,7 @@ class WallPotential final : public rod::ExternalPotential {
   // behind the access plane and inside the sheath lumen: the union distance is < 0
   bool in_sheath(const rod::Vec3& p, double radius) const;
   // the slot's cached distance plus the move bounds the distance at p below zero (1-Lipschitz),
-  // or p is in the sheath: certainly inside, no tree query
+  // or p is in the sheath, or in the slot's slid ball: certainly inside, no tree query
   bool certainly_inside(Slot& sl, const rod::Vec3& p, double radius) const {
     return (sl.valid && sl.d + (p - sl.p).norm() < -1e-9) || in_sheath(p, radius) ||
            (sl.foot && in_ball(sl, p, radius));
