@@ -3,7 +3,19 @@
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 add_library(cathlab_rod STATIC
   src/rotation.cpp src/model.cpp src/data.cpp src/element.cpp src/assemble.cpp
-  src/block_tridiag.cpp src/solver.cpp src/compliance.cpp src/reference.cpp)
+  src/block_tridiag.cpp src/solver.cpp src/compliance.cpp src/reference.cpp src/element_soa_sse2.cpp)
+# the packed element kernel (src/element_soa.hpp) once per ISA, chosen at run time
+# (rod::set_element_kernel, CATHLAB_ROD_KERNEL). Those files include no Eigen and no library
+# header, so per-file ISA flags cannot leak an AVX copy of a shared inline function into the
+# rest (the reason CATHLAB_NATIVE is all-or-nothing). -Wno-psabi: 32/64-byte vector types in
+# internal functions of the base-ISA file (always inlined, no ABI crossing).
+set_source_files_properties(src/element_soa_sse2.cpp PROPERTIES COMPILE_OPTIONS "-Wno-psabi")
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_sources(cathlab_rod PRIVATE src/element_soa_avx2.cpp src/element_soa_avx512.cpp)
+  set_source_files_properties(src/element_soa_avx2.cpp PROPERTIES COMPILE_OPTIONS "-mavx2;-mfma;-Wno-psabi")
+  set_source_files_properties(src/element_soa_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-psabi")
+  target_compile_definitions(cathlab_rod PRIVATE CATHLAB_ROD_X86_KERNELS)
+endif()
 target_include_directories(cathlab_rod PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_rod PUBLIC Eigen3::Eigen cathlab_shared)
 cathlab_warnings(cathlab_rod)

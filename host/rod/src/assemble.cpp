@@ -1,10 +1,14 @@
 // assemble — loops elements (elastic + potential) and nodes (dead loads) into gradient/Hessian.
 #include "cathlab/rod/assemble.hpp"
 
+#include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 
 #include "element.hpp"
+#include "element_soa.hpp"
 
 namespace cathlab::rod {
 
@@ -30,7 +34,89 @@ inline const Gauss& gauss_rule(int n) {
   return g4;
 }
 
+// element kernels: 0 scalar (element_eval), 1 sse2, 2 avx2, 3 avx512 (element_soa.hpp)
+constexpr const char* kKernelNames[] = {"scalar", "sse2", "avx2", "avx512"};
+
+int cpu_kernel() {
+#if defined(CATHLAB_ROD_X86_KERNELS)
+  __builtin_cpu_init();
+  const bool avx2 = __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
+  if (avx2 && __builtin_cpu_supports("avx512f")) return 3;
+  if (avx2) return 2;
+#endif
+  return 1;
+}
+
+int parse_kernel(const char* name) {
+  for (int i = 0; i < 4; ++i)
+    if (std::strcmp(name, kKernelNames[i]) == 0) return i;
+  return -1;
+}
+
+// the widest the CPU runs, capped by CATHLAB_ROD_KERNEL (read once)
+std::atomic<int>& active_kernel() {
+  static std::atomic<int> k{[] {
+    int best = cpu_kernel();
+    if (const char* env = std::getenv("CATHLAB_ROD_KERNEL")) {
+      const int want = parse_kernel(env);
+      if (want >= 0 && want < best) best = want;
+    }
+    return best;
+  }()};
+  return k;
+}
+
+struct PackedFns {
+  soa::AssembleFn assemble;
+  soa::EnergyFn energy;
+};
+PackedFns packed_fns(int k) {
+#if defined(CATHLAB_ROD_X86_KERNELS)
+  if (k == 3) return {soa::avx512::assemble, soa::avx512::energy};
+  if (k == 2) return {soa::avx2::assemble, soa::avx2::energy};
+#endif
+  (void)k;
+  return {soa::sse2::assemble, soa::sse2::energy};
+}
+
+// the packed kernel's strided views of the model and state (layout measured here, in Eigen's TU)
+template <class T>
+int stride_of() {
+  static_assert(sizeof(T) % sizeof(double) == 0);
+  return static_cast<int>(sizeof(T) / sizeof(double));
+}
+soa::Views views(const RodModel& m, const std::vector<Vec3>& pos, const std::vector<Mat3>& rot) {
+  soa::Views v;
+  v.pos = pos.data()->data();
+  v.pos_stride = stride_of<Vec3>();
+  v.rot = rot.data()->data();
+  v.rot_stride = stride_of<Mat3>();
+  const ElementProps& e0 = m.elem.front();
+  const double* base = reinterpret_cast<const double*>(&e0);
+  v.props = base;
+  v.props_stride = stride_of<ElementProps>();
+  v.off_length = static_cast<int>(&e0.length - base);
+  v.off_frame = static_cast<int>(e0.frame.data() - base);
+  v.off_k = static_cast<int>(e0.k.data() - base);
+  return v;
+}
+
+// packed kernel for this variant, or -1 for the scalar one
+int kernel_for(Variant v) {
+  const int k = active_kernel().load(std::memory_order_relaxed);
+  return (v == Variant::leftlog || k == 0) ? -1 : k;
+}
+
 }  // namespace
+
+const char* element_kernel() { return kKernelNames[active_kernel().load()]; }
+
+bool set_element_kernel(const char* name) {
+  const int k = parse_kernel(name);
+  if (k < 0 || k > cpu_kernel()) return false;
+  active_kernel().store(k);
+  return true;
+}
 
 double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
   return assemble_at(m, d, lf, hessian, d.pos, d.rot, d.spin);
@@ -48,20 +134,36 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
   }
   double e_el = 0.0, e_pot = 0.0, e_load = 0.0;
   const Gauss& gr = gauss_rule(d.gauss_points);
-  detail::ElementEval ev;
+  // elastic part first, over all elements (packed or scalar kernel), then potential and loads:
+  // both kernels make the same sums in the same order
+  if (const int k = kernel_for(m.variant); k > 0 && hi > lo) {
+    soa::Views v = views(m, pos, rot);
+    v.diag = d.hess.diag.data()->data();
+    v.off = d.hess.off.data()->data();
+    v.blk_stride = stride_of<Mat6>();
+    v.grad = d.grad.data()->data();
+    v.strain = d.strain.data()->data();
+    v.vec_stride = stride_of<Vec6>();
+    v.energy = d.elem_energy.data();
+    e_el = packed_fns(k).assemble(v, m.variant == Variant::midpoint ? 1 : 0, lo, hi, hessian ? 1 : 0);
+  } else {
+    detail::ElementEval ev;
+    for (int e = lo; e < hi; ++e) {
+      if (hessian) {  // blocks straight into the matrix: diag[e] += h_aa, off[e] = h_ab, diag[e+1] = h_bb
+        ev.add_aa = &d.hess.diag[e];
+        ev.set_ab = &d.hess.off[e];
+        ev.set_bb = &d.hess.diag[e + 1];
+      }
+      detail::element_eval(m.variant, m.elem[e], pos[e], pos[e + 1], rot[e], rot[e + 1], hessian, ev);
+      d.strain[e] = ev.strain;
+      d.elem_energy[e] = ev.energy;
+      e_el += ev.energy;
+      d.grad[e] += ev.grad_a;
+      d.grad[e + 1] += ev.grad_b;
+    }
+  }
   for (int e = lo; e < hi; ++e) {
     const ElementProps& ep = m.elem[e];
-    if (hessian) {  // blocks straight into the matrix: diag[e] += h_aa, off[e] = h_ab, diag[e+1] = h_bb
-      ev.add_aa = &d.hess.diag[e];
-      ev.set_ab = &d.hess.off[e];
-      ev.set_bb = &d.hess.diag[e + 1];
-    }
-    detail::element_eval(m.variant, ep, pos[e], pos[e + 1], rot[e], rot[e + 1], hessian, ev);
-    d.strain[e] = ev.strain;
-    d.elem_energy[e] = ev.energy;
-    e_el += ev.energy;
-    d.grad[e] += ev.grad_a;
-    d.grad[e + 1] += ev.grad_b;
     // distributed dead load, consistent (linear) lumping
     if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
       const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;  // [N] per node
@@ -108,10 +210,17 @@ double energy_at(const RodModel& m, const RodData& d, double lf, const std::vect
   const int lo = d.first, hi = m.nnode() - 1;
   double e = 0.0;
   const Gauss& gr = gauss_rule(d.gauss_points);
+  // elastic energy first (packed or scalar kernel, the same sum order), then the rest
+  if (const int k = kernel_for(m.variant); k > 0 && hi > lo) {
+    e = packed_fns(k).energy(views(m, pos, rot), m.variant == Variant::midpoint ? 1 : 0, lo, hi);
+  } else {
+    for (int el = lo; el < hi; ++el) {
+      const Vec6 s = detail::element_strain(m.variant, m.elem[el], pos[el], pos[el + 1], rot[el], rot[el + 1]);
+      e += 0.5 * s.dot(detail::kmul(m.elem[el].k, s));
+    }
+  }
   for (int el = lo; el < hi; ++el) {
     const ElementProps& ep = m.elem[el];
-    const Vec6 s = detail::element_strain(m.variant, ep, pos[el], pos[el + 1], rot[el], rot[el + 1]);
-    e += 0.5 * s.dot(detail::kmul(ep.k, s));
     if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
       const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;
       e -= q.dot(pos[el] + pos[el + 1]);

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "element_soa.hpp"
+
 namespace cathlab::rod::detail {
 
 namespace {
@@ -245,3 +247,24 @@ void element_eval(Variant v, const ElementProps& ep, const Vec3& pa, const Vec3&
 }
 
 }  // namespace cathlab::rod::detail
+
+namespace cathlab::rod::soa {
+
+// the packed kernel's per-lane fallbacks: the scalar reference functions themselves
+void logmap_lane(const double* r, double* phi) {
+  Mat3 m;
+  m << r[0], r[1], r[2], r[3], r[4], r[5], r[6], r[7], r[8];
+  const Vec3 p = logmap(m);
+  phi[0] = p[0], phi[1] = p[1], phi[2] = p[2];
+}
+void rodrigues_lane(double t, double* o) {
+  const RodriguesCoeffs c = rodrigues_coeffs(t);
+  const double v[9] = {c.c, c.c1, c.c2, c.s, c.s1, c.s2, c.b, c.b1, c.b2};
+  for (int i = 0; i < 9; ++i) o[i] = v[i];
+}
+void log_jacobian_lane(double t, double* o) {
+  const LogJacobianCoeffs c = log_jacobian_coeffs(t);
+  o[0] = c.k, o[1] = c.k1;
+}
+
+}  // namespace cathlab::rod::soa

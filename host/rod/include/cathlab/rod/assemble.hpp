@@ -23,4 +23,14 @@ double assemble_at(const RodModel& m, RodData& d, double load_factor, bool hessi
 double energy_at(const RodModel& m, const RodData& d, double load_factor, const std::vector<Vec3>& pos,
                  const std::vector<Mat3>& rot, const std::vector<Vec3>& spin);
 
+// the element kernel assemble / energy_at use: "avx512", "avx2" or "sse2" (packed across
+// elements, host/rod/src/element_soa.hpp) or "scalar" (element_eval, the reference). Default:
+// the widest this CPU runs; the environment variable CATHLAB_ROD_KERNEL (one of those names)
+// caps it, read once (valgrind cannot run AVX-512: CATHLAB_ROD_KERNEL=avx2 or sse2 there).
+// The leftlog variant always uses the scalar kernel.
+const char* element_kernel();
+// selects a kernel by name for the whole process (tests, benchmarks); false, nothing changed,
+// for an unknown name or one this CPU cannot run
+bool set_element_kernel(const char* name);
+
 }  // namespace cathlab::rod

@@ -1,0 +1,74 @@
+// element_soa — the element kernel of element.cpp (paper and midpoint variants) across elements:
+// W elements per register lane set (structure of arrays), for the assembly's hot loop.
+//
+// Design note. One element is ~700 (paper) / ~1100 (midpoint) flops of 3x3 algebra, which
+// vectorises poorly inside the element (3-vectors in 2-/4-wide registers; AVX2 on the Eigen
+// kernel cut instructions 40 % but time ~5-10 %). The elements are independent, so here every
+// scalar of the derivation (element.hpp) is a pack of W elements' values and each 3x3 operation
+// is 9..27 full-width vector operations. Per block of W elements: gather the inputs (nodes,
+// rotations, frame, the 8 stiffness entries of ElementProps::k's pattern, length) into lanes,
+// run layer 2 + layer 1 on packs, store the 6 distinct 3x3 blocks (Hww, Hwa, Haa, Hwb, Hab, Hbb)
+// and the vectors, and scatter them per element in element order into the Mat6 blocks exactly
+// as element_eval + assemble do (diag[e] += h_aa, off[e] = h_ab, diag[e+1] = h_bb, grad adds).
+// The transcendental per-element coefficients are per lane: logmap's atan2 and its near-pi
+// branch, and the Rodrigues / log-Jacobian coefficients when some lane is outside the small-
+// angle series range (t >= 0.3); below it (every element of a fine rod) the series are packs.
+// Differences to the scalar kernel are rounding only: other association of the same sums,
+// symmetric blocks mirrored from one triangle (exactly symmetric here), FMA contraction in the
+// AVX TUs (checked against element_eval to ~1e-12 relative in tests/rod/element_soa_test.cpp).
+//
+// ISA: this header and element_soa_impl.inc include no other header (no Eigen, no libstdc++),
+// so that the same source compiled three times (element_soa_{sse2,avx2,avx512}.cpp, flags per
+// file) shares no inline function that the linker could merge across ISAs; all helpers have
+// internal linkage, the entry points live in a namespace per ISA. Layout comes in as strides
+// and offsets in doubles, measured by the Eigen caller (Eigen's layout is that TU's business).
+#pragma once
+
+namespace cathlab::rod::soa {
+
+struct Views {
+  const double* pos = nullptr;    // node i at pos + i * pos_stride: x y z
+  const double* rot = nullptr;    // node i at rot + i * rot_stride: 3x3 column-major
+  const double* props = nullptr;  // element e at props + e * props_stride
+  int pos_stride = 3, rot_stride = 9, props_stride = 0;
+  int off_length = 0, off_frame = 0, off_k = 0;  // in an element: length, frame (3x3), k (6x6), col-major
+  // outputs (assemble only)
+  double* diag = nullptr;  // block i at diag + i * blk_stride: 6x6 column-major
+  double* off = nullptr;
+  double* grad = nullptr;     // node i at grad + i * vec_stride
+  double* strain = nullptr;   // element e at strain + e * vec_stride
+  double* energy = nullptr;   // element e at energy[e]
+  int blk_stride = 36, vec_stride = 6;
+};
+
+// elements lo..hi-1 (nodes lo..hi): energies, strains, gradient adds, and if hessian the blocks
+// (diag[lo] and the gradients must be zeroed by the caller; diag[e+1], off[e] are assigned).
+// Returns the sum of the element energies in element order.
+using AssembleFn = double (*)(const Views& v, int midpoint, int lo, int hi, int hessian);
+// the energy-only path (strains): sum of element energies of lo..hi-1 in element order
+using EnergyFn = double (*)(const Views& v, int midpoint, int lo, int hi);
+
+namespace sse2 {
+double assemble(const Views& v, int midpoint, int lo, int hi, int hessian);
+double energy(const Views& v, int midpoint, int lo, int hi);
+int width();
+}  // namespace sse2
+namespace avx2 {
+double assemble(const Views& v, int midpoint, int lo, int hi, int hessian);
+double energy(const Views& v, int midpoint, int lo, int hi);
+int width();
+}  // namespace avx2
+namespace avx512 {
+double assemble(const Views& v, int midpoint, int lo, int hi, int hessian);
+double energy(const Views& v, int midpoint, int lo, int hi);
+int width();
+}  // namespace avx512
+
+// per-lane fallbacks, defined in element.cpp (the scalar reference functions of rotation.cpp):
+// the rotation vector of a rotation near pi (3x3 row-major in, 3 out), and the coefficient sets
+// outside the packed series range (Rodrigues: c c1 c2 s s1 s2 b b1 b2; log Jacobian: k k1)
+void logmap_lane(const double* r_rowmajor, double* phi);
+void rodrigues_lane(double t, double* out9);
+void log_jacobian_lane(double t, double* out2);
+
+}  // namespace cathlab::rod::soa

@@ -1,0 +1,6 @@
+// element_soa_sse2 — the packed element kernel for the build's base ISA (4 lanes = 2 SSE2 pairs, or
+// whatever the target has; the AVX files set their flags per file in
+// host/rod/CMakeLists.txt). All code is in element_soa_impl.inc.
+#define CATHLAB_SOA_NS sse2
+#define CATHLAB_SOA_W 4
+#include "element_soa_impl.inc"
