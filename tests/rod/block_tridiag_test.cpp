@@ -7,6 +7,9 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
+
+#include "cathlab/rod/assemble.hpp"
 
 namespace cathlab::rod {
 namespace {
@@ -58,8 +61,12 @@ TEST(BlockTridiag, MatchesDenseSolve) {
 // to a shift ~ 10, condition ~ 1e9), where solutions may differ by cond * eps but the backward
 // error |K x - b| / (|K| |x|) must stay at round-off for both (bound 1e-14: below the n eps = 8e-14
 // worst case, ~30x above the 3e-16 seen)
+// (60 blocks: the partitioned order with every packed kernel, the twisted one with "scalar")
 TEST(BlockTridiag, LdltMatchesDenseCholeskyOnLongChains) {
   const int n = 60;
+  const std::string before = element_kernel();
+  for (const char* kern : {"scalar", "sse2", "avx2", "avx512"}) {
+  if (!set_element_kernel(kern)) continue;
   std::mt19937 rng(11);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (const double spread : {1.0, 1e9}) {
@@ -99,12 +106,14 @@ TEST(BlockTridiag, LdltMatchesDenseCholeskyOnLongChains) {
     const double kn = dense.cwiseAbs().maxCoeff();
     const double be_ldlt = (dense * xv - bd).cwiseAbs().maxCoeff() / (kn * xv.cwiseAbs().maxCoeff());
     const double be_llt = (dense * xd - bd).cwiseAbs().maxCoeff() / (kn * xd.cwiseAbs().maxCoeff());
-    EXPECT_LT(be_ldlt, 1e-14) << "spread " << spread;
+    EXPECT_LT(be_ldlt, 1e-14) << "spread " << spread << " " << kern;
     EXPECT_LT(be_llt, 1e-14) << "spread " << spread;
-    if (spread == 1.0) EXPECT_LT((xv - xd).norm(), 1e-12 * xd.norm());
-    std::printf("spread %g: backward error ldlt %.2e llt %.2e, |x - x_llt| / |x| %.2e\n", spread, be_ldlt,
+    if (spread == 1.0) EXPECT_LT((xv - xd).norm(), 1e-12 * xd.norm()) << kern;
+    std::printf("%s spread %g: backward error ldlt %.2e llt %.2e, |x - x_llt| / |x| %.2e\n", kern, spread, be_ldlt,
                 be_llt, (xv - xd).norm() / xd.norm());
   }
+  }
+  set_element_kernel(before.c_str());
 }
 
 // every chain length from 1 block (top-down order below 4 blocks, twisted from 4 on) solves
@@ -148,6 +157,76 @@ TEST(BlockTridiag, AllLengthsAndIndefiniteAnywhere) {
       EXPECT_FALSE(kb.factor(lo, hi)) << "n " << n << " bad block " << bad;
     }
   }
+}
+
+// the partitioned order (segments in SIMD lanes, separators last) on every chain length that
+// gives each segment layout of 4 and 8 lanes (equal segments, one longer, all but one longer):
+// solves like the dense matrix, with shifts, in place, and refuses an indefinite block wherever
+// it sits (segment interiors, the identity-padded short segments' first blocks, separators) and
+// a matrix whose blocks are all SPD but whose coupling across one pair of blocks is not
+TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
+  const std::string before = element_kernel();
+  int partitioned = 0;
+  for (const char* kern : {"sse2", "avx2", "avx512"}) {
+    if (!set_element_kernel(kern)) continue;
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1.0, 1.0);
+    for (int n = 24; n <= 66; n += (n < 40 || n > 56) ? 1 : 3) {
+      BlockTridiag k;
+      k.resize(n + 1);
+      for (int i = 0; i <= n; ++i) {
+        Mat6 a;
+        for (int r = 0; r < 36; ++r) a(r) = u(rng);
+        k.diag[i] = a * a.transpose() + 8.0 * Mat6::Identity();
+        for (int r = 0; r < 36; ++r) k.off[i](r) = u(rng);
+      }
+      const int lo = 1, hi = n;
+      const double sp = 0.5, sr = 0.25;
+      const int nd = 6 * n;
+      Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(nd, nd);
+      for (int i = lo; i <= hi; ++i) {
+        dense.block<6, 6>(6 * (i - lo), 6 * (i - lo)) = k.diag[i];
+        for (int c = 0; c < 3; ++c) {
+          dense(6 * (i - lo) + c, 6 * (i - lo) + c) += sp;
+          dense(6 * (i - lo) + 3 + c, 6 * (i - lo) + 3 + c) += sr;
+        }
+        if (i < hi) {
+          dense.block<6, 6>(6 * (i - lo), 6 * (i + 1 - lo)) = k.off[i];
+          dense.block<6, 6>(6 * (i + 1 - lo), 6 * (i - lo)) = k.off[i].transpose();
+        }
+      }
+      std::vector<Vec6> b(n + 1, Vec6::Zero()), x(n + 1, Vec6::Zero());
+      Eigen::VectorXd bd(nd);
+      for (int i = lo; i <= hi; ++i) {
+        for (int r = 0; r < 6; ++r) b[i](r) = u(rng);
+        bd.segment<6>(6 * (i - lo)) = b[i];
+      }
+      const std::string what = std::string(kern) + " n " + std::to_string(n);
+      ASSERT_TRUE(k.factor(lo, hi, sp, sr)) << what;
+      partitioned += k.part_lanes > 0 ? 1 : 0;
+      k.solve(lo, hi, b, x);
+      const Eigen::VectorXd xd = dense.llt().solve(bd);
+      for (int i = lo; i <= hi; ++i) EXPECT_LT((x[i] - xd.segment<6>(6 * (i - lo))).norm(), 1e-12 * xd.norm()) << what;
+      std::vector<Vec6> z = b;
+      k.solve(lo, hi, z, z);
+      for (int i = lo; i <= hi; ++i) EXPECT_EQ(z[i], x[i]) << what;
+      for (int bad = lo; bad <= hi; ++bad) {
+        BlockTridiag kb = k;
+        kb.diag[bad](4, 4) = -50.0;
+        EXPECT_FALSE(kb.factor(lo, hi, sp, sr)) << what << " bad block " << bad;
+      }
+      for (int bad = lo; bad < hi; bad += 5) {  // [8 I, 10 I; 10 I, 8 I] pair: not SPD
+        BlockTridiag kb = k;
+        for (int i : {bad, bad + 1}) kb.diag[i] = 8.0 * Mat6::Identity();
+        if (bad > lo) kb.off[bad - 1].setZero();
+        kb.off[bad] = 10.0 * Mat6::Identity();
+        if (bad + 1 < hi) kb.off[bad + 1].setZero();
+        EXPECT_FALSE(kb.factor(lo, hi, 0.0, 0.0)) << what << " coupling " << bad;
+      }
+    }
+  }
+  EXPECT_GT(partitioned, 0);
+  set_element_kernel(before.c_str());
 }
 
 }  // namespace

@@ -109,6 +109,8 @@ int kernel_for(Variant v) {
 
 }  // namespace
 
+int detail::active_packed_kernel() { return active_kernel().load(std::memory_order_relaxed); }
+
 const char* element_kernel() { return kKernelNames[active_kernel().load()]; }
 
 bool set_element_kernel(const char* name) {

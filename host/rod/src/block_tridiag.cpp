@@ -4,6 +4,9 @@
 #include <Eigen/Cholesky>
 #include <cmath>
 
+#include "element.hpp"
+#include "tridiag_soa.hpp"
+
 namespace cathlab::rod {
 
 void BlockTridiag::resize(int n) {
@@ -14,6 +17,9 @@ void BlockTridiag::resize(int n) {
   linv.assign(n, Vec6::Zero());
   rot_extra.assign(n, Mat3::Zero());
   lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
+  // (steps * 114 + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8
+  part_store.assign(114 * static_cast<std::size_t>(n) + 114 * 8 + 36 * 8, 0.0);
+  part_lanes = 0;
 }
 
 void BlockTridiag::set_zero(int lo, int hi) {
@@ -79,6 +85,41 @@ inline void unit_upper(const Mat6& l, Vec6& r) {
 }
 
 constexpr int kTwistMin = 4;  // blocks below which the plain top-down order is used
+constexpr int kPartitionMin = 6;  // blocks per lane from which the partitioned order is used
+
+struct TriFns {
+  int lanes;
+  soa::TriFactorFn factor;
+  soa::TriForwardFn forward;
+  soa::TriBackwardFn backward;
+};
+TriFns tri_fns(int kernel) {
+#if defined(CATHLAB_ROD_X86_KERNELS)
+  if (kernel == 3) return {8, soa::avx512::tri_factor, soa::avx512::tri_forward, soa::avx512::tri_backward};
+  if (kernel == 2) return {4, soa::avx2::tri_factor, soa::avx2::tri_forward, soa::avx2::tri_backward};
+#endif
+  (void)kernel;
+  return {4, soa::sse2::tri_factor, soa::sse2::tri_forward, soa::sse2::tri_backward};
+}
+
+soa::TriViews tri_views(const BlockTridiag& t, double sp, double sr) {
+  soa::TriViews v;
+  v.diag = t.diag.data()->data();
+  v.off = t.off.data()->data();
+  v.blk_stride = static_cast<int>(sizeof(Mat6) / sizeof(double));
+  v.shift_pos = sp;
+  v.shift_rot = sr;
+  v.lanes = t.part_lanes;
+  v.steps = t.part_steps;
+  for (int j = 0; j < 8; ++j) {
+    v.first[j] = t.part_first[j];
+    v.len[j] = t.part_len[j];
+  }
+  v.store = const_cast<double*>(t.part_store.data());  // written by factor only
+  return v;
+}
+
+Mat6 col_major(const double* p) { return Eigen::Map<const Mat6>(p); }
 
 }  // namespace
 
@@ -95,8 +136,55 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   // k+1 is twist_g.
   // Hand-written fixed-size loops: Eigen's triangular solves on a 6x6 right-hand side go
   // through its dynamic trsm kernels (packing).
+  // Partitioned order (chains of >= kPartitionMin * lanes blocks, a packed kernel active):
+  // the one elimination chain is issue-bound (~1 300 instructions per block as compiled, few
+  // of them full-width), so the chain is cut into `lanes` segments by lanes - 1 separator
+  // blocks and the segments are eliminated at once, one per SIMD lane (tridiag_soa.hpp), the
+  // separators last (a short chain of their Schur complements, here). A segment's first block
+  // couples to its left separator, so the elimination carries that coupling along (the spike,
+  // C_{t+1} = -H_t W_{t+1}^T): ~1 000 flops per block instead of ~470, in 4 / 8 lanes. Still a
+  // symmetric permutation of K: every pivot positive exactly when K is SPD, as before.
   lu_active = false;
   twist = -1;
+  part_lanes = 0;
+  if (const int kern = detail::active_packed_kernel(); kern > 0) {
+    const TriFns fns = tri_fns(kern);
+    const int nb = hi - lo + 1, nl = fns.lanes;
+    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= 114L * size() + 114 * 8 + 36 * 8) {
+      const int interior = nb - (nl - 1), base = interior / nl, extra = interior % nl;
+      part_steps = base + (extra > 0 ? 1 : 0);
+      for (int j = 0, at = lo; j < nl; ++j) {
+        part_len[j] = base + (j < extra ? 1 : 0);
+        part_first[j] = at;
+        at += part_len[j] + 1;
+      }
+      part_lanes = nl;
+      part_kernel = kern;
+      soa::TriSep sep;
+      const soa::TriViews v = tri_views(*this, shift_pos, shift_rot);
+      const bool seg_ok = fns.factor(v, sep);
+      if (!seg_ok) {
+        part_lanes = 0;
+        return false;
+      }
+      // the separators' chain: S_q = K_qq + shift - (segment left of q) - (segment right of q)
+      for (int j = 0; j + 1 < nl; ++j) {
+        const int q = part_first[j] + part_len[j];
+        shifted(diag[q], shift_pos, shift_rot, lfac[q]);
+        lfac[q] -= col_major(sep.schur_right[j]);
+        lfac[q] -= col_major(sep.schur_left[j + 1]);
+        if (j > 0) {
+          const int qp = part_first[j] - 1;
+          eliminate(col_major(sep.fill[j]).transpose(), lfac[qp], linv[qp], cfac[q], lfac[q]);
+        }
+        if (!ldlt6(lfac[q], linv[q])) {
+          part_lanes = 0;
+          return false;
+        }
+      }
+      return true;
+    }
+  }
   if (hi - lo + 1 < kTwistMin) {
     for (int i = lo; i <= hi; ++i) {
       shifted(diag[i], shift_pos, shift_rot, lfac[i]);
@@ -154,6 +242,34 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
       x[i] = lu[i].solve(r);
     }
     for (int i = hi - 1; i >= lo; --i) x[i] -= cfac[i] * x[i + 1];
+    return;
+  }
+  if (part_lanes > 0) {
+    // segments forward (lanes), separators forward and backward, segments backward
+    const TriFns fns = tri_fns(part_kernel);
+    const soa::TriViews v = tri_views(*this, 0.0, 0.0);
+    double left[8][6], right[8][6];
+    const int vs = static_cast<int>(sizeof(Vec6) / sizeof(double));
+    fns.forward(v, b.data()->data(), x.data()->data(), vs, left, right);
+    const int nsep = part_lanes - 1;
+    for (int j = 0; j < nsep; ++j) {
+      const int q = part_first[j] + part_len[j];
+      Vec6 r = b[q] - Eigen::Map<const Vec6>(right[j]) - Eigen::Map<const Vec6>(left[j + 1]);
+      if (j > 0) r.noalias() -= cfac[q] * x[part_first[j] - 1];
+      unit_lower(lfac[q], r);
+      x[q] = r;
+    }
+    for (int j = nsep - 1; j >= 0; --j) {
+      const int q = part_first[j] + part_len[j];
+      Vec6 r = x[q].cwiseProduct(linv[q]);
+      if (j + 1 < nsep) {
+        const int qn = part_first[j + 1] + part_len[j + 1];
+        r.noalias() -= cfac[qn].transpose() * x[qn];
+      }
+      unit_upper(lfac[q], r);
+      x[q] = r;
+    }
+    fns.backward(v, x.data()->data(), vs);
     return;
   }
   if (twist < 0) {

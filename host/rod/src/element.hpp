@@ -39,4 +39,8 @@ Vec6 element_strain(Variant v, const ElementProps& ep, const Vec3& pa, const Vec
 void element_eval(Variant v, const ElementProps& ep, const Vec3& pa, const Vec3& pb, const Mat3& ma,
                   const Mat3& mb, bool hessian, ElementEval& out, bool geometric = true);
 
+// the packed kernels in use (assemble.cpp: rod::set_element_kernel, CATHLAB_ROD_KERNEL):
+// 0 scalar (element_eval, the twisted factor), 1 sse2, 2 avx2, 3 avx512
+int active_packed_kernel();
+
 }  // namespace cathlab::rod::detail

@@ -42,7 +42,8 @@ struct Views {
 };
 
 // elements lo..hi-1 (nodes lo..hi): energies, strains, gradient adds, and if hessian the blocks
-// (diag[lo] and the gradients must be zeroed by the caller; diag[e+1], off[e] are assigned).
+// (diag[lo] and grad[lo] are read as the start of the sums, the caller zeroes them; every other
+// block and gradient of the range is assigned).
 // Returns the sum of the element energies in element order.
 using AssembleFn = double (*)(const Views& v, int midpoint, int lo, int hi, int hessian);
 // the energy-only path (strains): sum of element energies of lo..hi-1 in element order

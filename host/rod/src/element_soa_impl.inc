@@ -343,10 +343,15 @@ SOA_INL void st_sym(double (*o)[W], int at, const M3& m) {
 SOA_INL void st33(double (*o)[W], int at, const M3& m) { SOA_FOR3(r) SOA_FOR3(c) st(o[at + 3 * r + c], m.m[r][c]); }
 SOA_INL void st3(double (*o)[W], int at, const V3& v) { SOA_FOR3(i) st(o[at + i], v.v[i]); }
 
+// element e-1's h_bb and grad_b, not yet written: diag[e] and grad[e] are stored once, as
+// (h_bb(e-1) + h_aa(e)), the sums assemble made when it assigned and then added in memory
+struct Carry {
+  double hbb[36];
+  double gb[6];
+};
+
 template <bool kMid, bool kHess>
-SOA_INL double element_block(const Views& vw, int e0, int hi) {
-  Block b;
-  gather(vw, e0, hi, b);
+SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
   const M3 A = mul(ld33(b, kMa), ld33(b, kFr));
   const M3 Bm = mul(ld33(b, kMb), ld33(b, kFr));
   const V3 u = tmv(A, ld3(b, kPb) - ld3(b, kPa));
@@ -471,33 +476,31 @@ SOA_INL double element_block(const Views& vw, int e0, int hi) {
     double* sv = vw.strain + static_cast<long>(e) * vw.vec_stride;
     for (int i = 0; i < 6; ++i) sv[i] = o[oS + i][j];
     double* ga = vw.grad + static_cast<long>(e) * vw.vec_stride;
-    double* gb = ga + vw.vec_stride;
     SOA_FOR3(i) {
-      ga[i] -= o[oGw + i][j];
-      ga[i + 3] += o[oGal + i][j];
-      gb[i] += o[oGw + i][j];
-      gb[i + 3] += o[oGx + i][j];
+      ga[i] = cy.gb[i] - o[oGw + i][j];
+      ga[i + 3] = cy.gb[i + 3] + o[oGal + i][j];
+      cy.gb[i] = o[oGw + i][j];
+      cy.gb[i + 3] = o[oGx + i][j];
     }
     if constexpr (kHess) {
       double* da = vw.diag + static_cast<long>(e) * vw.blk_stride;
-      double* db = da + vw.blk_stride;
       double* of = vw.off + static_cast<long>(e) * vw.blk_stride;
       SOA_FOR3(c) SOA_FOR3(rr) {
         const double hww = o[oHww + kSymIdx[rr][c]][j];
         const double hwa = o[oHwa + 3 * rr + c][j], hwa_t = o[oHwa + 3 * c + rr][j];
         const double hwb = o[oHwb + 3 * rr + c][j], hwb_t = o[oHwb + 3 * c + rr][j];
-        da[rr + 6 * c] += hww;
-        da[rr + 6 * (c + 3)] -= hwa;
-        da[rr + 3 + 6 * c] -= hwa_t;
-        da[rr + 3 + 6 * (c + 3)] += o[oHaa + kSymIdx[rr][c]][j];
+        da[rr + 6 * c] = cy.hbb[rr + 6 * c] + hww;
+        da[rr + 6 * (c + 3)] = cy.hbb[rr + 6 * (c + 3)] - hwa;
+        da[rr + 3 + 6 * c] = cy.hbb[rr + 3 + 6 * c] - hwa_t;
+        da[rr + 3 + 6 * (c + 3)] = cy.hbb[rr + 3 + 6 * (c + 3)] + o[oHaa + kSymIdx[rr][c]][j];
         of[rr + 6 * c] = -hww;
         of[rr + 6 * (c + 3)] = -hwb;
         of[rr + 3 + 6 * c] = hwa_t;
         of[rr + 3 + 6 * (c + 3)] = o[oHab + 3 * rr + c][j];
-        db[rr + 6 * c] = hww;
-        db[rr + 6 * (c + 3)] = hwb;
-        db[rr + 3 + 6 * c] = hwb_t;
-        db[rr + 3 + 6 * (c + 3)] = o[oHbb + kSymIdx[rr][c]][j];
+        cy.hbb[rr + 6 * c] = hww;
+        cy.hbb[rr + 6 * (c + 3)] = hwb;
+        cy.hbb[rr + 3 + 6 * c] = hwb_t;
+        cy.hbb[rr + 3 + 6 * (c + 3)] = o[oHbb + kSymIdx[rr][c]][j];
       }
     }
   }
@@ -556,11 +559,30 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
 
 double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
   double e = 0.0;
-  for (int e0 = lo; e0 < hi; e0 += W) {
+  Carry cy;
+  const double* g0 = v.grad + static_cast<long>(lo) * v.vec_stride;
+  for (int i = 0; i < 6; ++i) cy.gb[i] = g0[i];
+  if (hessian) {
+    const double* d0 = v.diag + static_cast<long>(lo) * v.blk_stride;
+    for (int i = 0; i < 36; ++i) cy.hbb[i] = d0[i];
+  }
+  // double-buffered gather: block k + 1 is gathered before block k is computed, so that its
+  // vector loads never wait on the gather's scalar stores (store forwarding cannot combine them)
+  Block b[2];
+  gather(v, lo, hi, b[0]);
+  for (int e0 = lo, k = 0; e0 < hi; e0 += W, ++k) {
+    if (e0 + W < hi) gather(v, e0 + W, hi, b[(k + 1) & 1]);
+    const Block& cur = b[k & 1];
     if (midpoint)
-      e += hessian ? element_block<true, true>(v, e0, hi) : element_block<true, false>(v, e0, hi);
+      e += hessian ? element_block<true, true>(v, cur, cy) : element_block<true, false>(v, cur, cy);
     else
-      e += hessian ? element_block<false, true>(v, e0, hi) : element_block<false, false>(v, e0, hi);
+      e += hessian ? element_block<false, true>(v, cur, cy) : element_block<false, false>(v, cur, cy);
+  }
+  double* gh = v.grad + static_cast<long>(hi) * v.vec_stride;
+  for (int i = 0; i < 6; ++i) gh[i] = cy.gb[i];
+  if (hessian) {
+    double* dh = v.diag + static_cast<long>(hi) * v.blk_stride;
+    for (int i = 0; i < 36; ++i) dh[i] = cy.hbb[i];
   }
   return e;
 }

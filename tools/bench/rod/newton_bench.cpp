@@ -32,7 +32,7 @@ void BM_NewtonIteration(benchmark::State& state) {
     benchmark::DoNotOptimize(d.step[n].data());
   }
   state.SetComplexityN(n);
-  state.SetLabel(variant_name(v));
+  state.SetLabel(std::string(variant_name(v)) + " " + element_kernel());
   state.counters["ns_per_element"] =
       benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
@@ -43,7 +43,7 @@ void BM_Assemble(benchmark::State& state) {
   RodData d;
   setup(static_cast<int>(state.range(0)), static_cast<Variant>(state.range(1)), m, d);
   for (auto _ : state) benchmark::DoNotOptimize(assemble(m, d, 1.0, true));
-  state.SetLabel(variant_name(m.variant));
+  state.SetLabel(std::string(variant_name(m.variant)) + " " + element_kernel());
 }
 void BM_FactorSolve(benchmark::State& state) {
   RodModel m;
@@ -57,6 +57,32 @@ void BM_FactorSolve(benchmark::State& state) {
     d.hess.solve(1, n, d.grad, d.step);
     benchmark::DoNotOptimize(d.step[n].data());
   }
+}
+
+// factor and solve apart (the partitioned factor's two halves)
+void BM_Factor(benchmark::State& state) {
+  RodModel m;
+  RodData d;
+  const int n = static_cast<int>(state.range(0));
+  setup(n, Variant::midpoint, m, d);
+  double sp = 0.0, sr = 0.0;
+  find_shift(m, d, sp, sr);
+  for (auto _ : state) benchmark::DoNotOptimize(d.hess.factor(1, n, sp, sr));
+  state.SetLabel(element_kernel());
+}
+void BM_Solve(benchmark::State& state) {
+  RodModel m;
+  RodData d;
+  const int n = static_cast<int>(state.range(0));
+  setup(n, Variant::midpoint, m, d);
+  double sp = 0.0, sr = 0.0;
+  find_shift(m, d, sp, sr);
+  d.hess.factor(1, n, sp, sr);
+  for (auto _ : state) {
+    d.hess.solve(1, n, d.grad, d.step);
+    benchmark::DoNotOptimize(d.step[n].data());
+  }
+  state.SetLabel(element_kernel());
 }
 
 // what the navigation loop does per frame: a small load change, Newton from the last
@@ -97,6 +123,8 @@ BENCHMARK(BM_NewtonIteration)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Assemble)->ArgsProduct({{1000}, {kPaper, kMid}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FactorSolve)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Factor)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Solve)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Resolve)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -3,7 +3,8 @@
 //   diag[i] = K_ii, off[i] = K_{i,i+1}; nodes lo..hi take part, the rest are ignored.
 // factor: S_lo = K_lo, W_i = off_{i-1}^T L_{i-1}^{-T}, G_i = W_i D_{i-1}^{-1},
 //         S_i = K_ii - G_i W_i^T = L_i D_i L_i^T (L_i unit lower, D_i diagonal; no sqrt),
-//         eliminated from both ends toward the middle at once (two independent latency chains).
+//         eliminated from both ends toward the middle at once (two independent latency chains),
+//         or on long chains in 4 / 8 segments in SIMD lanes with separators last (factor()).
 #pragma once
 
 #include <Eigen/LU>
@@ -26,6 +27,15 @@ struct BlockTridiag {
   std::vector<Mat3> rot_extra;                     // (n)
   std::vector<Eigen::PartialPivLU<Mat6>> lu;      // (n) LU of the Schur blocks S_i
   bool lu_active = false;
+  // partitioned factor (chains of >= kPartitionMin * lanes blocks with a packed kernel active,
+  // see factor()): segment j is part_first[j] .. + part_len[j] - 1, its right separator the
+  // block after it; the segments' factor lives in part_store (structure of arrays), the
+  // separators' in lfac / linv / cfac at their own index (cfac: coupling to the previous one)
+  int part_lanes = 0;   // 0: not partitioned
+  int part_kernel = 0;  // packed kernel (ISA) that made it
+  int part_steps = 0;
+  int part_first[8] = {}, part_len[8] = {};
+  std::vector<double> part_store;
 
   void resize(int n);
   int size() const { return static_cast<int>(diag.size()); }

@@ -1,0 +1,58 @@
+// tridiag_soa — the partitioned block LDL^T of block_tridiag.cpp, the chain's segments in SIMD
+// lanes (internal; the design note is at BlockTridiag::factor). No other header included, for
+// the reason given in element_soa.hpp: tridiag_soa_impl.inc is compiled once per ISA into the
+// element_soa_{sse2,avx2,avx512}.cpp files.
+//
+// Lane j eliminates the interior blocks first[j] .. first[j] + len[j] - 1 top-down, in step
+// t = pad_j + (block - first[j]) with pad_j = steps - len[j] identity blocks before it (so all
+// lanes run in lock step and end together). Its left separator first[j] - 1 (j > 0) takes the
+// spike: the coupling C_t of the separator to the current block, C_{t+1} = -H_t W_{t+1}^T,
+// H_t = C_t L_t^{-T} D_t^{-1}, and the Schur sum H_t (C_t L_t^{-T})^T; its right separator
+// first[j] + len[j] (j < lanes - 1) couples to the last block only.
+#pragma once
+
+namespace cathlab::rod::soa {
+
+struct TriViews {
+  const double* diag = nullptr;  // block i at diag + i * blk_stride, 6x6 column-major
+  const double* off = nullptr;   // off[i] = K_{i,i+1}
+  int blk_stride = 36;
+  double shift_pos = 0.0, shift_rot = 0.0;
+  int lanes = 0, steps = 0;
+  int first[8] = {}, len[8] = {};
+  double* store = nullptr;  // factor storage: (steps * 114 + 36) * lanes doubles
+};
+
+// per lane, 6x6 column-major: what the separators receive
+struct TriSep {
+  double schur_right[8][36];  // G_r W_r^T, subtracted from the right separator's block
+  double schur_left[8][36];   // the spike's sum, subtracted from the left separator's block
+  double fill[8][36];         // K'_{left, right} = -H_last W_r^T (rows left separator)
+};
+
+// factors every segment; true if every pivot was positive and finite
+using TriFactorFn = bool (*)(const TriViews& v, TriSep& sep);
+// forward: z of the interior blocks into x (b may alias x), and per lane the separator terms
+// (left: sum_t H_t z_t; right: G_r z_last) to subtract from the separators' right-hand sides
+using TriForwardFn = void (*)(const TriViews& v, const double* b, double* x, int vec_stride, double (*left)[6],
+                              double (*right)[6]);
+// backward: the interior x from their z (in x) and the separators' solution (in x)
+using TriBackwardFn = void (*)(const TriViews& v, double* x, int vec_stride);
+
+namespace sse2 {
+bool tri_factor(const TriViews& v, TriSep& sep);
+void tri_forward(const TriViews& v, const double* b, double* x, int vec_stride, double (*left)[6], double (*right)[6]);
+void tri_backward(const TriViews& v, double* x, int vec_stride);
+}  // namespace sse2
+namespace avx2 {
+bool tri_factor(const TriViews& v, TriSep& sep);
+void tri_forward(const TriViews& v, const double* b, double* x, int vec_stride, double (*left)[6], double (*right)[6]);
+void tri_backward(const TriViews& v, double* x, int vec_stride);
+}  // namespace avx2
+namespace avx512 {
+bool tri_factor(const TriViews& v, TriSep& sep);
+void tri_forward(const TriViews& v, const double* b, double* x, int vec_stride, double (*left)[6], double (*right)[6]);
+void tri_backward(const TriViews& v, double* x, int vec_stride);
+}  // namespace avx512
+
+}  // namespace cathlab::rod::soa
