@@ -147,7 +147,9 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   lu_active = false;
   twist = -1;
   part_lanes = 0;
-  if (const int kern = detail::active_packed_kernel(); kern > 0) {
+  // (AVX2 / AVX-512 only: with SSE2 pairs the lanes spill so much that the twisted order is
+  // faster; measured in docs/rod.md)
+  if (const int kern = detail::active_packed_kernel(); kern >= 2) {
     const TriFns fns = tri_fns(kern);
     const int nb = hi - lo + 1, nl = fns.lanes;
     if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= 114L * size() + 114 * 8 + 36 * 8) {

@@ -153,6 +153,71 @@ SOA_INL M3 mul_hat(const M3& m, const V3& w) {
   return r;
 }
 
+// lanes' rows -> entries' packs: r[j] holds W consecutive numbers of lane j, c[i] gets number i
+// of every lane (a W x W transpose in registers: log2(W) rounds of W two-source shuffles)
+typedef decltype(P{} > 0.0) Idx;
+SOA_INL void transpose(const P* r, P* c) {
+#if CATHLAB_SOA_W == 4
+  {
+    const P t0 = __builtin_shuffle(r[0], r[1], Idx{0, 4, 2, 6}), t1 = __builtin_shuffle(r[0], r[1], Idx{1, 5, 3, 7});
+    const P t2 = __builtin_shuffle(r[2], r[3], Idx{0, 4, 2, 6}), t3 = __builtin_shuffle(r[2], r[3], Idx{1, 5, 3, 7});
+    c[0] = __builtin_shuffle(t0, t2, Idx{0, 1, 4, 5});
+    c[1] = __builtin_shuffle(t1, t3, Idx{0, 1, 4, 5});
+    c[2] = __builtin_shuffle(t0, t2, Idx{2, 3, 6, 7});
+    c[3] = __builtin_shuffle(t1, t3, Idx{2, 3, 6, 7});
+  }
+#elif CATHLAB_SOA_W == 8
+  {
+    P a[8], b[8];
+    for (int p = 0; p < 4; ++p) {
+      a[2 * p] = __builtin_shuffle(r[2 * p], r[2 * p + 1], Idx{0, 8, 2, 10, 4, 12, 6, 14});
+      a[2 * p + 1] = __builtin_shuffle(r[2 * p], r[2 * p + 1], Idx{1, 9, 3, 11, 5, 13, 7, 15});
+    }
+    // a[2p + e] = numbers e, e + 2, ... of lanes 2p, 2p + 1 interleaved
+    for (int q = 0; q < 2; ++q)
+      for (int e = 0; e < 2; ++e) {
+        b[4 * q + e] = __builtin_shuffle(a[4 * q + e], a[4 * q + 2 + e], Idx{0, 1, 8, 9, 4, 5, 12, 13});
+        b[4 * q + 2 + e] = __builtin_shuffle(a[4 * q + e], a[4 * q + 2 + e], Idx{2, 3, 10, 11, 6, 7, 14, 15});
+      }
+    // b[4q + m] = numbers m, m + 4 of lanes 4q .. 4q + 3
+    for (int m = 0; m < 4; ++m) {
+      c[m] = __builtin_shuffle(b[m], b[4 + m], Idx{0, 1, 2, 3, 8, 9, 10, 11});
+      c[m + 4] = __builtin_shuffle(b[m], b[4 + m], Idx{4, 5, 6, 7, 12, 13, 14, 15});
+    }
+  }
+#else
+  for (int i = 0; i < W; ++i)
+    for (int j = 0; j < W; ++j) c[i][j] = r[j][i];
+#endif
+}
+
+// lanes moved up by one, lane 0 from `in`: (in, x[0], .., x[W-2])
+SOA_INL P shift_in(P x, double in) {
+#if CATHLAB_SOA_W == 4
+  return __builtin_shuffle(x, splat(in), Idx{4, 0, 1, 2});
+#elif CATHLAB_SOA_W == 8
+  return __builtin_shuffle(x, splat(in), Idx{8, 0, 1, 2, 3, 4, 5, 6});
+#else
+  P r;
+  r[0] = in;
+  for (int j = 1; j < W; ++j) r[j] = x[j - 1];
+  return r;
+#endif
+}
+
+// 36 packs (one 6x6 block per lane, column-major entry order) to the blocks of elements
+// e0 .. e0 + W - 1: whole tiles of W entries transposed in registers and stored as vectors
+SOA_INL void store36(const P* m, double* base, int stride, int e0) {
+  constexpr int tiles = 36 / W;
+  for (int tl = 0; tl < tiles; ++tl) {
+    P c[W];
+    transpose(m + tl * W, c);
+    for (int j = 0; j < W; ++j) st(base + static_cast<long>(e0 + j) * stride + tl * W, c[j]);
+  }
+  for (int i = tiles * W; i < 36; ++i)
+    for (int j = 0; j < W; ++j) base[static_cast<long>(e0 + j) * stride + i] = m[i][j];
+}
+
 // stiffness pattern of ElementProps::k: diagonal k11 = diag(kd1), k22 = diag(kd2), K(1,5), K(2,4)
 struct Kpat {
   V3 kd1, kd2;
@@ -266,9 +331,40 @@ SOA_INL Kpat ldk(const Block& b) {
   return {ld3(b, kK), ld3(b, kK + 3), ld(b.in[kK + 6]), ld(b.in[kK + 7])};
 }
 
-// rotation vector of r per lane (rotation.cpp's logmap) and its norm; `small` if every lane's
-// angle is in the packed series range
-SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t, bool& small) {
+// asin(s) / s = sum_k a_k s^2k, a_k = a_{k-1} (2k-1)^2 / (2k (2k+1)): 15 terms leave < 1e-17 for
+// s^2 < 0.0841 (0.29^2 = 1.25e-13 per 12 powers of s^2, a_14 ~ 0.005)
+constexpr int kAsinTerms = 15;
+struct AsinSeries {
+  double a[kAsinTerms];
+};
+constexpr AsinSeries make_asin() {
+  AsinSeries s{};
+  s.a[0] = 1.0;
+  for (int k = 1; k < kAsinTerms; ++k) s.a[k] = s.a[k - 1] * (2.0 * k - 1.0) * (2.0 * k - 1.0) / (2.0 * k * (2.0 * k + 1.0));
+  return s;
+}
+constexpr AsinSeries kAsin = make_asin();
+
+// rotation vector of r per lane (rotation.cpp's logmap) and its squared norm; `small` if every
+// lane's angle is in the packed series range (t < 0.3). Packed when every lane has cos t > 0 and
+// sin t < 0.29: t = asin(sin t) < 0.2942, phi = (asin(s) / s) * sin-axis by the series (no
+// atan2 / sqrt per lane; for an orthonormal r it is the same angle); else logmap per lane
+SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
+  {
+    const V3 sv = vee_skew(r);
+    const P sn2 = dot(sv, sv), cs = 0.5 * (trace(r) - 1.0);
+    const Idx fast = (sn2 < 0.0841) & (cs > 0.0);
+    bool all = true;
+    for (int j = 0; j < W; ++j) all = all && fast[j] != 0;
+    if (all) {
+      P f = splat(kAsin.a[kAsinTerms - 1]);
+      for (int k = kAsinTerms - 2; k >= 0; --k) f = f * sn2 + kAsin.a[k];
+      phi = f * sv;
+      t2 = dot(phi, phi);
+      small = true;
+      return;
+    }
+  }
   alignas(64) double rb[9][W], ph[3][W], tb[W];
   SOA_FOR3(i) SOA_FOR3(j) st(rb[3 * i + j], r.m[i][j]);
   small = true;
@@ -291,21 +387,20 @@ SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t, bool& small) {
       logmap_lane(rr, p);
     }
     ph[0][j] = p[0], ph[1][j] = p[1], ph[2][j] = p[2];
-    tb[j] = __builtin_sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
-    small = small && tb[j] < 0.3;
+    tb[j] = p[0] * p[0] + p[1] * p[1] + p[2] * p[2];
+    small = small && tb[j] < 0.09;
   }
   SOA_FOR3(i) phi.v[i] = ld(ph[i]);
-  t = ld(tb);
+  t2 = ld(tb);
 }
 
-// Rodrigues coefficients at t/2 (half_rotation) and the log-Jacobian k, k1 at t
-SOA_INL void coeffs(P t, bool small, Rc& rc, P& kk, P& k1) {
+// Rodrigues coefficients at t/2 (half_rotation) and the log-Jacobian k, k1 at t (from t^2)
+SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
   if (small) {
-    const P h = 0.5 * t, h2 = h * h;
+    const P h2 = 0.25 * t2;
     series(kCos, h2, rc.c, rc.c1, rc.c2);
     series(kSin, h2, rc.s, rc.s1, rc.s2);
     series(kVers, h2, rc.b, rc.b1, rc.b2);
-    const P t2 = t * t;
     kk = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
     k1 = 1.0 / 360.0 + t2 * (1.0 / 7560.0 + t2 * (1.0 / 201600.0 + t2 / 5987520.0));
     return;
@@ -313,8 +408,9 @@ SOA_INL void coeffs(P t, bool small, Rc& rc, P& kk, P& k1) {
   alignas(64) double o[11][W];
   for (int j = 0; j < W; ++j) {
     double r9[9], k2[2];
-    rodrigues_lane(0.5 * t[j], r9);
-    log_jacobian_lane(t[j], k2);
+    const double t = __builtin_sqrt(t2[j]);
+    rodrigues_lane(0.5 * t, r9);
+    log_jacobian_lane(t, k2);
     for (int i = 0; i < 9; ++i) o[i][j] = r9[i];
     o[9][j] = k2[0], o[10][j] = k2[1];
   }
@@ -459,12 +555,41 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
     M3 Haa = sym(-1.0 * hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
     add_diag(Haa, -dot(gu, u));
     const M3 Hab = Pm - Mxx + 0.5 * hat(gxw);
-    st_sym(o, oHww, Muu);
-    st_sym(o, oHaa, Haa);
-    st_sym(o, oHbb, sym(Mxx));
-    st33(o, oHwa, Hwa);
-    st33(o, oHwb, Mux);
-    st33(o, oHab, Hab);
+    if (b.nlane == W) {
+      // whole block: the three 6x6 blocks per lane built as packs, diag[e] = h_bb(e-1) + h_aa(e)
+      // with h_bb(e-1) from the lane below (lane 0: the carry), transposed to the elements
+      const M3 Hbb = sym(Mxx);
+      P am[36], om[36], bm[36], dm[36];
+      SOA_FOR3(c) SOA_FOR3(rr) {
+        const int lo3 = rr < c ? rr : c, hi3 = rr < c ? c : rr;  // symmetric blocks: upper triangle
+        const P hww = Muu.m[lo3][hi3];
+        am[rr + 6 * c] = hww;
+        am[rr + 6 * (c + 3)] = -Hwa.m[rr][c];
+        am[rr + 3 + 6 * c] = -Hwa.m[c][rr];
+        am[rr + 3 + 6 * (c + 3)] = Haa.m[lo3][hi3];
+        om[rr + 6 * c] = -hww;
+        om[rr + 6 * (c + 3)] = -Mux.m[rr][c];
+        om[rr + 3 + 6 * c] = Hwa.m[c][rr];
+        om[rr + 3 + 6 * (c + 3)] = Hab.m[rr][c];
+        bm[rr + 6 * c] = hww;
+        bm[rr + 6 * (c + 3)] = Mux.m[rr][c];
+        bm[rr + 3 + 6 * c] = Mux.m[c][rr];
+        bm[rr + 3 + 6 * (c + 3)] = Hbb.m[lo3][hi3];
+      }
+      for (int i = 0; i < 36; ++i) {
+        dm[i] = shift_in(bm[i], cy.hbb[i]) + am[i];
+        cy.hbb[i] = bm[i][W - 1];
+      }
+      store36(dm, vw.diag, vw.blk_stride, b.e[0]);
+      store36(om, vw.off, vw.blk_stride, b.e[0]);
+    } else {
+      st_sym(o, oHww, Muu);
+      st_sym(o, oHaa, Haa);
+      st_sym(o, oHbb, sym(Mxx));
+      st33(o, oHwa, Hwa);
+      st33(o, oHwb, Mux);
+      st33(o, oHab, Hab);
+    }
   }
 
   // scatter in element order (the sums of element_eval + assemble)
@@ -482,7 +607,7 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
       cy.gb[i] = o[oGw + i][j];
       cy.gb[i + 3] = o[oGx + i][j];
     }
-    if constexpr (kHess) {
+    if (kHess && b.nlane < W) {
       double* da = vw.diag + static_cast<long>(e) * vw.blk_stride;
       double* of = vw.off + static_cast<long>(e) * vw.blk_stride;
       SOA_FOR3(c) SOA_FOR3(rr) {
@@ -527,7 +652,7 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
     logmap_lanes(r, w, t, small);
     P s, bb;
     if (small) {
-      const P h2 = 0.25 * t * t;
+      const P h2 = 0.25 * t;  // t holds t^2
       P d1, d2;
       series(kSin, h2, s, d1, d2);
       series(kVers, h2, bb, d1, d2);
@@ -535,7 +660,7 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
       alignas(64) double o[2][W];
       for (int j = 0; j < W; ++j) {
         double r9[9];
-        rodrigues_lane(0.5 * t[j], r9);
+        rodrigues_lane(0.5 * __builtin_sqrt(t[j]), r9);
         o[0][j] = r9[3], o[1][j] = r9[6];
       }
       s = ld(o[0]);

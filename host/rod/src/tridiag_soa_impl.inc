@@ -53,29 +53,43 @@ constexpr double kIdent36[36] = {1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0,
 // off[g-1]^T row-major is off[g-1] column-major, the same 36 numbers), the shifts (zero on the
 // identity blocks), and on a segment's first block the left separator's coupling
 struct StepIn {
-  alignas(64) double d[21][W];
+  alignas(64) double d[36][W];  // K_tt column-major (the lower triangle is used)
   alignas(64) double k[36][W];
   alignas(64) double c[36][W];
   alignas(64) double sh[2][W];
   bool has_c;
 };
 
+// 36 numbers from each lane's pointer into out[36][W]: whole tiles of W by vector loads and a
+// transpose, the rest (36 mod W) one by one
+SOA_INL void gather36(const double* const* src, double (*out)[W]) {
+  constexpr int tiles = 36 / W;
+  for (int tl = 0; tl < tiles; ++tl) {
+    P r[W], c[W];
+    for (int j = 0; j < W; ++j) r[j] = ld(src[j] + tl * W);
+    transpose(r, c);
+    for (int i = 0; i < W; ++i) st(out[tl * W + i], c[i]);
+  }
+  for (int i = tiles * W; i < 36; ++i)
+    for (int j = 0; j < W; ++j) out[i][j] = src[j][i];
+}
+
 SOA_INL void gather_step(const TriViews& v, int t, StepIn& s) {
   s.has_c = false;
+  const double* dp[W];
+  const double* kp[W];
   for (int j = 0; j < W; ++j) {
     int g;
     const bool real = lane_block(v, j, t, g);
     const int pad = v.steps - v.len[j];
-    const double* d = real ? blk(v.diag, v, g) : kIdent36;
-    const double* kp = (real && t > pad) ? blk(v.off, v, g - 1) : kZero36;
+    dp[j] = real ? blk(v.diag, v, g) : kIdent36;
+    kp[j] = (real && t > pad) ? blk(v.off, v, g - 1) : kZero36;
     s.sh[0][j] = real ? v.shift_pos : 0.0;
     s.sh[1][j] = real ? v.shift_rot : 0.0;
-    int n = 0;
-    for (int c = 0; c < 6; ++c)
-      for (int r = c; r < 6; ++r) s.d[n++][j] = d[r + 6 * c];
-    for (int i = 0; i < 36; ++i) s.k[i][j] = kp[i];
     s.has_c = s.has_c || (t == pad && j > 0);
   }
+  gather36(dp, s.d);
+  gather36(kp, s.k);
   if (!s.has_c) return;
   for (int j = 0; j < W; ++j) {
     const bool first = t == v.steps - v.len[j] && j > 0;
@@ -88,82 +102,101 @@ SOA_INL void gather_step(const TriViews& v, int t, StepIn& s) {
 }  // namespace
 
 bool tri_factor(const TriViews& v, TriSep& sep) {
+  // Row by row, the 6x6 intermediates (W_t, C_t, V_t) in small local arrays read as memory
+  // operands: whole-matrix temporaries do not fit the register file and the compiler's spills
+  // of them cost more than the arithmetic (measured: ~2x the factor's time)
   const int ns = v.steps;
-  M6 sl{};
+  P sl[6][6];  // the left separator's Schur sum, lower triangle
+  SOA_FOR6(r) SOA_FOR6(k) sl[r][k] = P{};
   Mask ok = Mask{} - 1;  // all ones
   // double-buffered: step t + 1 is gathered before step t is computed, so that the vector
   // loads never wait on the gather's scalar stores (store-to-load forwarding cannot combine them)
   StepIn buf[2];
   gather_step(v, 0, buf[0]);
+  P wb[6][6], cb[6][6], vb[6][6];
   for (int t = 0; t < ns; ++t) {
     if (t + 1 < ns) gather_step(v, t + 1, buf[(t + 1) & 1]);
     const StepIn& in = buf[t & 1];
-    M6 a, c;
+    P a[6][6];  // S_t, lower triangle
     {
-      int n = 0;
       for (int k = 0; k < 6; ++k)
-        for (int r = k; r < 6; ++r) a.a[r][k] = ld(in.d[n++]);
+        for (int r = k; r < 6; ++r) a[r][k] = ld(in.d[r + 6 * k]);
       const P sp = ld(in.sh[0]), sr = ld(in.sh[1]);
       SOA_FOR3(i) {
-        a.a[i][i] += sp;
-        a.a[i + 3][i + 3] += sr;
+        a[i][i] += sp;
+        a[i + 3][i + 3] += sr;
       }
     }
-    if (in.has_c) {
-      SOA_FOR6(r) SOA_FOR6(k) c.a[r][k] = ld(in.c[6 * r + k]);
-    } else {
-      SOA_FOR6(r) SOA_FOR6(k) c.a[r][k] = P{};
-    }
-    M6 g{};
     if (t > 0) {
-      M6 w, lprev, hprev;
-      ld6(pk(v, t - 1, kL), lprev);
-      ld6(pk(v, t - 1, kH), hprev);
-      V6 dprev;
-      SOA_FOR6(q) dprev.v[q] = ld(pk(v, t - 1, kD + q));
-      SOA_FOR6(r) SOA_FOR6(k) w.a[r][k] = ld(in.k[6 * r + k]);
-      solve_lt(lprev, w);  // W_t = K_{t,t-1} L_{t-1}^{-T}
-      SOA_FOR6(r) SOA_FOR6(k) g.a[r][k] = w.a[r][k] * dprev.v[k];
-      SOA_FOR6(r)
-      for (int k = 0; k <= r; ++k) {
-        P s = a.a[r][k];
-        SOA_FOR6(q) s -= g.a[r][q] * w.a[k][q];
-        a.a[r][k] = s;
+      const double* lp = pk(v, t - 1, kL);
+      const double* hp = pk(v, t - 1, kH);
+      P dp[6];
+      SOA_FOR6(q) dp[q] = ld(pk(v, t - 1, kD + q));
+      SOA_FOR6(r) {
+        // row r of W_t = K_{t,t-1} L_{t-1}^{-T}, of G_t = W_t D_{t-1}^{-1}, of S_t -= G_t W_t^T
+        P w[6];
+        SOA_FOR6(c) w[c] = ld(in.k[6 * r + c]);
+        for (int c = 1; c < 6; ++c)
+          for (int q = 0; q < c; ++q) w[c] -= w[q] * ld(lp + (6 * c + q) * W);
+        P g[6];
+        SOA_FOR6(c) {
+          wb[r][c] = w[c];
+          g[c] = w[c] * dp[c];
+          st(pk(v, t, kG + 6 * r + c), g[c]);
+        }
+        for (int k = 0; k <= r; ++k) {
+          P s = a[r][k];
+          SOA_FOR6(q) s -= g[q] * wb[k][q];
+          a[r][k] = s;
+        }
       }
       // the spike: C_t = C_in - H_{t-1} W_t^T
-      SOA_FOR6(r) SOA_FOR6(k) {
-        P s = c.a[r][k];
-        SOA_FOR6(q) s -= hprev.a[r][q] * w.a[k][q];
-        c.a[r][k] = s;
+      SOA_FOR6(r) {
+        P h[6];
+        SOA_FOR6(q) h[q] = ld(hp + (6 * r + q) * W);
+        SOA_FOR6(k) {
+          P s = in.has_c ? ld(in.c[6 * r + k]) : P{};
+          SOA_FOR6(q) s -= h[q] * wb[k][q];
+          cb[r][k] = s;
+        }
       }
+    } else {
+      SOA_FOR6(r) SOA_FOR6(k) cb[r][k] = in.has_c ? ld(in.c[6 * r + k]) : P{};
     }
-    // LDL^T of the lower triangle: a -> unit L (strict lower), d = 1 / D
-    V6 dinv;
+    // LDL^T of the lower triangle: a -> unit L (strict lower), dinv = 1 / D
+    P dinv[6];
     SOA_FOR6(q) {
-      const P dq = a.a[q][q];
+      const P dq = a[q][q];
       ok &= (dq > 0.0) & (dq < __builtin_inf());
       const P inv = 1.0 / dq;
-      dinv.v[q] = inv;
+      dinv[q] = inv;
       for (int r = q + 1; r < 6; ++r) {
-        const P lr = a.a[r][q] * inv;
-        for (int k = q + 1; k <= r; ++k) a.a[r][k] -= lr * a.a[k][q];
+        const P lr = a[r][q] * inv;
+        for (int k = q + 1; k <= r; ++k) a[r][k] -= lr * a[k][q];
       }
-      for (int r = q + 1; r < 6; ++r) a.a[r][q] *= inv;
+      for (int r = q + 1; r < 6; ++r) a[r][q] *= inv;
     }
-    // V = C L^{-T}, H = V D^{-1}; the left separator's Schur sum += H V^T (lower triangle)
-    solve_lt(a, c);
-    M6 h;
-    SOA_FOR6(r) SOA_FOR6(k) h.a[r][k] = c.a[r][k] * dinv.v[k];
-    SOA_FOR6(r)
-    for (int k = 0; k <= r; ++k) {
-      P s = sl.a[r][k];
-      SOA_FOR6(q) s += h.a[r][q] * c.a[k][q];
-      sl.a[r][k] = s;
+    for (int r = 1; r < 6; ++r)
+      for (int k = 0; k < r; ++k) st(pk(v, t, kL + 6 * r + k), a[r][k]);
+    SOA_FOR6(q) st(pk(v, t, kD + q), dinv[q]);
+    // rows of V = C L^{-T}, H = V D^{-1}; the left separator's Schur sum += H V^T
+    SOA_FOR6(r) {
+      P x[6];
+      SOA_FOR6(c) x[c] = cb[r][c];
+      for (int c = 1; c < 6; ++c)
+        for (int q = 0; q < c; ++q) x[c] -= x[q] * a[c][q];
+      P h[6];
+      SOA_FOR6(c) {
+        vb[r][c] = x[c];
+        h[c] = x[c] * dinv[c];
+        st(pk(v, t, kH + 6 * r + c), h[c]);
+      }
+      for (int k = 0; k <= r; ++k) {
+        P s = sl[r][k];
+        SOA_FOR6(q) s += h[q] * vb[k][q];
+        sl[r][k] = s;
+      }
     }
-    st6(pk(v, t, kL), a);
-    SOA_FOR6(q) st(pk(v, t, kD + q), dinv.v[q]);
-    st6(pk(v, t, kG), g);
-    st6(pk(v, t, kH), h);
   }
   M6 lprev, hprev;
   V6 dprev;
@@ -195,7 +228,7 @@ bool tri_factor(const TriViews& v, TriSep& sep) {
   alignas(64) double o[3][36][W];
   SOA_FOR6(r) SOA_FOR6(k) {
     st(o[0][r + 6 * k], sr.a[r][k]);
-    st(o[1][r + 6 * k], k <= r ? sl.a[r][k] : sl.a[k][r]);
+    st(o[1][r + 6 * k], k <= r ? sl[r][k] : sl[k][r]);
     st(o[2][r + 6 * k], fl.a[r][k]);
   }
   for (int j = 0; j < v.lanes; ++j)
