@@ -6,13 +6,18 @@
 // kernel cut instructions 40 % but time ~5-10 %). The elements are independent, so here every
 // scalar of the derivation (element.hpp) is a pack of W elements' values and each 3x3 operation
 // is 9..27 full-width vector operations. Per block of W elements: gather the inputs (nodes,
-// rotations, frame, the 8 stiffness entries of ElementProps::k's pattern, length) into lanes,
-// run layer 2 + layer 1 on packs, store the 6 distinct 3x3 blocks (Hww, Hwa, Haa, Hwb, Hab, Hbb)
-// and the vectors, and scatter them per element in element order into the Mat6 blocks exactly
-// as element_eval + assemble do (diag[e] += h_aa, off[e] = h_ab, diag[e+1] = h_bb, grad adds).
-// The transcendental per-element coefficients are per lane: logmap's atan2 and its near-pi
-// branch, and the Rodrigues / log-Jacobian coefficients when some lane is outside the small-
-// angle series range (t >= 0.3); below it (every element of a fine rod) the series are packs.
+// rotations, frame, the 8 stiffness entries of ElementProps::k's pattern, length) into lanes
+// (one block ahead, so the packs' loads never wait on the gather's scalar stores), run layer 2
+// + layer 1 on packs, build the three 6x6 blocks as packs and store them by in-register W x W
+// transposes: off[e] = h_ab, diag[e] = h_bb(e-1) + h_aa(e) (h_bb of the lane below by a lane
+// shift, lane 0's from the previous block), i.e. the sums element_eval + assemble make when they
+// assign h_bb and then add h_aa in memory; a partial last block goes through a scalar scatter.
+// Measured: the scalar scatter (and gather) through memory was about half of the packed paper
+// kernel's time. Transcendentals are per lane only off the common path: logmap is packed when
+// every lane has cos t > 0 and sin t < 0.29 (angle from an asin series, no atan2), and the
+// Rodrigues / log-Jacobian coefficients are packed series when every angle is < 0.3 (every
+// element of a fine rod); otherwise logmap's atan2 / near-pi branch and the closed forms run per
+// lane through the scalar reference functions.
 // Differences to the scalar kernel are rounding only: other association of the same sums,
 // symmetric blocks mirrored from one triangle (exactly symmetric here), FMA contraction in the
 // AVX TUs (checked against element_eval to ~1e-12 relative in tests/rod/element_soa_test.cpp).

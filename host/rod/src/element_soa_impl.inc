@@ -294,32 +294,50 @@ struct Block {
   int nlane;  // real lanes
 };
 
+// W lanes' 3x3 column-major matrices into b.in[at + 3 r + c]: whole tiles of W numbers by
+// vector loads and an in-register transpose, the rest one by one
+SOA_INL void gather33(const double* const* src, Block& b, int at) {
+  constexpr int tiles = 9 / W;
+  for (int tl = 0; tl < tiles; ++tl) {
+    P r[W], c[W];
+    for (int j = 0; j < W; ++j) r[j] = ld(src[j] + tl * W);
+    transpose(r, c);
+    for (int i = 0; i < W; ++i) {
+      const int m = tl * W + i;
+      st(b.in[at + 3 * (m % 3) + m / 3], c[i]);
+    }
+  }
+  for (int m = tiles * W; m < 9; ++m)
+    for (int j = 0; j < W; ++j) b.in[at + 3 * (m % 3) + m / 3][j] = src[j][m];
+}
+
 SOA_INL void gather(const Views& vw, int e0, int hi, Block& b) {
   b.nlane = (hi - e0 < W) ? hi - e0 : W;
+  const double* ma[W];
+  const double* mb[W];
+  const double* fr[W];
   for (int j = 0; j < W; ++j) {
     const int e = (j < b.nlane) ? e0 + j : hi - 1;
     b.e[j] = e;
     const double* pa = vw.pos + static_cast<long>(e) * vw.pos_stride;
     const double* pb = pa + vw.pos_stride;
-    const double* ma = vw.rot + static_cast<long>(e) * vw.rot_stride;
-    const double* mb = ma + vw.rot_stride;
+    ma[j] = vw.rot + static_cast<long>(e) * vw.rot_stride;
+    mb[j] = ma[j] + vw.rot_stride;
     const double* pr = vw.props + static_cast<long>(e) * vw.props_stride;
-    const double* fr = pr + vw.off_frame;
+    fr[j] = pr + vw.off_frame;
     const double* k = pr + vw.off_k;
     SOA_FOR3(i) {
       b.in[kPa + i][j] = pa[i];
       b.in[kPb + i][j] = pb[i];
-    }
-    SOA_FOR3(r) SOA_FOR3(c) {
-      b.in[kMa + 3 * r + c][j] = ma[r + 3 * c];
-      b.in[kMb + 3 * r + c][j] = mb[r + 3 * c];
-      b.in[kFr + 3 * r + c][j] = fr[r + 3 * c];
     }
     for (int i = 0; i < 6; ++i) b.in[kK + i][j] = k[i * 7];  // K(i, i)
     b.in[kK + 6][j] = k[1 + 6 * 5];                           // K(1, 5)
     b.in[kK + 7][j] = k[2 + 6 * 4];                           // K(2, 4)
     b.in[kLen][j] = pr[vw.off_length];
   }
+  gather33(ma, b, kMa);
+  gather33(mb, b, kMb);
+  gather33(fr, b, kFr);
 }
 SOA_INL V3 ld3(const Block& b, int at) { return {{ld(b.in[at]), ld(b.in[at + 1]), ld(b.in[at + 2])}}; }
 SOA_INL M3 ld33(const Block& b, int at) {

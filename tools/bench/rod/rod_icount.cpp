@@ -48,7 +48,7 @@ int main(int argc, char** argv) {
   setup(n, v, m, d);
   double sp = 0.0, sr = 0.0;
   find_shift(m, d, sp, sr);
-  std::fprintf(stderr, "shift %g %g\n", sp, sr);
+  std::fprintf(stderr, "shift %g %g  kernel %s\n", sp, sr, element_kernel());
   const double e = newton_reps(m, d, n, reps, sp, sr);
   if (argc > 4 && std::string(argv[4]) == "--dump") {
     // backward error of the solve: |(K + shift) x - b| / |b| (max norms), the factor's figure of
