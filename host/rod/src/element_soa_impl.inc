@@ -11,6 +11,14 @@ namespace {
 
 constexpr int W = CATHLAB_SOA_W;
 typedef double P __attribute__((vector_size(8 * W)));
+// in-register transposes for the gathers and the block stores only where a pack is one register
+// (AVX): on SSE2 pairs GCC's two-source shuffles of split vectors cost more than the scalar
+// moves they replace (measured: packed paper assembly 107 -> 130 us at n = 1 000)
+#if defined(__AVX__)
+constexpr bool kTransposes = true;
+#else
+constexpr bool kTransposes = false;
+#endif
 
 #define SOA_INL inline __attribute__((always_inline))
 
@@ -297,7 +305,7 @@ struct Block {
 // W lanes' 3x3 column-major matrices into b.in[at + 3 r + c]: whole tiles of W numbers by
 // vector loads and an in-register transpose, the rest one by one
 SOA_INL void gather33(const double* const* src, Block& b, int at) {
-  constexpr int tiles = 9 / W;
+  constexpr int tiles = kTransposes ? 9 / W : 0;
   for (int tl = 0; tl < tiles; ++tl) {
     P r[W], c[W];
     for (int j = 0; j < W; ++j) r[j] = ld(src[j] + tl * W);
@@ -573,7 +581,7 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
     M3 Haa = sym(-1.0 * hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
     add_diag(Haa, -dot(gu, u));
     const M3 Hab = Pm - Mxx + 0.5 * hat(gxw);
-    if (b.nlane == W) {
+    if (kTransposes && b.nlane == W) {
       // whole block: the three 6x6 blocks per lane built as packs, diag[e] = h_bb(e-1) + h_aa(e)
       // with h_bb(e-1) from the lane below (lane 0: the carry), transposed to the elements
       const M3 Hbb = sym(Mxx);
@@ -625,7 +633,7 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
       cy.gb[i] = o[oGw + i][j];
       cy.gb[i + 3] = o[oGx + i][j];
     }
-    if (kHess && b.nlane < W) {
+    if (kHess && !(kTransposes && b.nlane == W)) {
       double* da = vw.diag + static_cast<long>(e) * vw.blk_stride;
       double* of = vw.off + static_cast<long>(e) * vw.blk_stride;
       SOA_FOR3(c) SOA_FOR3(rr) {
