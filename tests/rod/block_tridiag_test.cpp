@@ -167,8 +167,10 @@ TEST(BlockTridiag, AllLengthsAndIndefiniteAnywhere) {
 TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
   const std::string before = element_kernel();
   int partitioned = 0;
+  bool can_partition = false;  // the partitioned order runs with the avx2 / avx512 kernels
   for (const char* kern : {"sse2", "avx2", "avx512"}) {
     if (!set_element_kernel(kern)) continue;
+    can_partition = can_partition || std::string(kern) != "sse2";
     std::mt19937 rng(23);
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int n = 24; n <= 66; n += (n < 40 || n > 56) ? 1 : 3) {
@@ -225,7 +227,7 @@ TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
       }
     }
   }
-  EXPECT_GT(partitioned, 0);
+  if (can_partition) EXPECT_GT(partitioned, 0);
   set_element_kernel(before.c_str());
 }
 

@@ -8,7 +8,8 @@
 // lanes run in lock step and end together). Its left separator first[j] - 1 (j > 0) takes the
 // spike: the coupling C_t of the separator to the current block, C_{t+1} = -H_t W_{t+1}^T,
 // H_t = C_t L_t^{-T} D_t^{-1}, and the Schur sum H_t (C_t L_t^{-T})^T; its right separator
-// first[j] + len[j] (j < lanes - 1) couples to the last block only.
+// first[j] + len[j] (j < lanes - 1) couples to the last block only. Used with the AVX2 and
+// AVX-512 files (4 / 8 lanes); the SSE2 kernel keeps the twisted chain (BlockTridiag::factor).
 #pragma once
 
 namespace cathlab::rod::soa {

@@ -27,7 +27,7 @@ struct BlockTridiag {
   std::vector<Mat3> rot_extra;                     // (n)
   std::vector<Eigen::PartialPivLU<Mat6>> lu;      // (n) LU of the Schur blocks S_i
   bool lu_active = false;
-  // partitioned factor (chains of >= kPartitionMin * lanes blocks with a packed kernel active,
+  // partitioned factor (chains of >= 6 blocks per lane with the avx2 / avx512 kernel active,
   // see factor()): segment j is part_first[j] .. + part_len[j] - 1, its right separator the
   // block after it; the segments' factor lives in part_store (structure of arrays), the
   // separators' in lfac / linv / cfac at their own index (cfac: coupling to the previous one)
