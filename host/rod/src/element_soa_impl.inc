@@ -167,30 +167,30 @@ typedef decltype(P{} > 0.0) Idx;
 SOA_INL void transpose(const P* r, P* c) {
 #if CATHLAB_SOA_W == 4
   {
-    const P t0 = __builtin_shuffle(r[0], r[1], Idx{0, 4, 2, 6}), t1 = __builtin_shuffle(r[0], r[1], Idx{1, 5, 3, 7});
-    const P t2 = __builtin_shuffle(r[2], r[3], Idx{0, 4, 2, 6}), t3 = __builtin_shuffle(r[2], r[3], Idx{1, 5, 3, 7});
-    c[0] = __builtin_shuffle(t0, t2, Idx{0, 1, 4, 5});
-    c[1] = __builtin_shuffle(t1, t3, Idx{0, 1, 4, 5});
-    c[2] = __builtin_shuffle(t0, t2, Idx{2, 3, 6, 7});
-    c[3] = __builtin_shuffle(t1, t3, Idx{2, 3, 6, 7});
+    const P t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6), t1 = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7);
+    const P t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6), t3 = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
+    c[0] = __builtin_shufflevector(t0, t2, 0, 1, 4, 5);
+    c[1] = __builtin_shufflevector(t1, t3, 0, 1, 4, 5);
+    c[2] = __builtin_shufflevector(t0, t2, 2, 3, 6, 7);
+    c[3] = __builtin_shufflevector(t1, t3, 2, 3, 6, 7);
   }
 #elif CATHLAB_SOA_W == 8
   {
     P a[8], b[8];
     for (int p = 0; p < 4; ++p) {
-      a[2 * p] = __builtin_shuffle(r[2 * p], r[2 * p + 1], Idx{0, 8, 2, 10, 4, 12, 6, 14});
-      a[2 * p + 1] = __builtin_shuffle(r[2 * p], r[2 * p + 1], Idx{1, 9, 3, 11, 5, 13, 7, 15});
+      a[2 * p] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+      a[2 * p + 1] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 1, 9, 3, 11, 5, 13, 7, 15);
     }
     // a[2p + e] = numbers e, e + 2, ... of lanes 2p, 2p + 1 interleaved
     for (int q = 0; q < 2; ++q)
       for (int e = 0; e < 2; ++e) {
-        b[4 * q + e] = __builtin_shuffle(a[4 * q + e], a[4 * q + 2 + e], Idx{0, 1, 8, 9, 4, 5, 12, 13});
-        b[4 * q + 2 + e] = __builtin_shuffle(a[4 * q + e], a[4 * q + 2 + e], Idx{2, 3, 10, 11, 6, 7, 14, 15});
+        b[4 * q + e] = __builtin_shufflevector(a[4 * q + e], a[4 * q + 2 + e], 0, 1, 8, 9, 4, 5, 12, 13);
+        b[4 * q + 2 + e] = __builtin_shufflevector(a[4 * q + e], a[4 * q + 2 + e], 2, 3, 10, 11, 6, 7, 14, 15);
       }
     // b[4q + m] = numbers m, m + 4 of lanes 4q .. 4q + 3
     for (int m = 0; m < 4; ++m) {
-      c[m] = __builtin_shuffle(b[m], b[4 + m], Idx{0, 1, 2, 3, 8, 9, 10, 11});
-      c[m + 4] = __builtin_shuffle(b[m], b[4 + m], Idx{4, 5, 6, 7, 12, 13, 14, 15});
+      c[m] = __builtin_shufflevector(b[m], b[4 + m], 0, 1, 2, 3, 8, 9, 10, 11);
+      c[m + 4] = __builtin_shufflevector(b[m], b[4 + m], 4, 5, 6, 7, 12, 13, 14, 15);
     }
   }
 #else
@@ -202,9 +202,9 @@ SOA_INL void transpose(const P* r, P* c) {
 // lanes moved up by one, lane 0 from `in`: (in, x[0], .., x[W-2])
 SOA_INL P shift_in(P x, double in) {
 #if CATHLAB_SOA_W == 4
-  return __builtin_shuffle(x, splat(in), Idx{4, 0, 1, 2});
+  return __builtin_shufflevector(x, splat(in), 4, 0, 1, 2);
 #elif CATHLAB_SOA_W == 8
-  return __builtin_shuffle(x, splat(in), Idx{8, 0, 1, 2, 3, 4, 5, 6});
+  return __builtin_shufflevector(x, splat(in), 8, 0, 1, 2, 3, 4, 5, 6);
 #else
   P r;
   r[0] = in;
