@@ -88,7 +88,11 @@ TEST(YTube, TwistProducesTorsionOnlyWhereConfined) {
     EXPECT_NEAR(turned, 0.5, 1e-3);
     trunk_noise = std::max(trunk_noise, std::abs(elastic_twist(eng)));
   }
-  EXPECT_LT(trunk_noise, 1e-5);
+  // "no torsion": 2e-4 of the applied 0.5 rad and 10x below the azimuth check above. What is
+  // left is the relaxation's stopping rule (1e-5 N), not round-off: measured 1.0e-6 rad with
+  // re-solved positions from the first Newton iteration, 1.5e-5 rad with two plain iterations
+  // first (the default since session 3); the confined case below carries 0.022 rad
+  EXPECT_LT(trunk_noise, 1e-4);
 
   ASSERT_TRUE(eng.reset(8.5 * kUnit, kRoll0).ok);  // head in the right branch at the junction
   double confined = 0.0, lag = 0.0;
@@ -100,6 +104,7 @@ TEST(YTube, TwistProducesTorsionOnlyWhereConfined) {
     lag = std::max(lag, std::abs(turned - 0.5));
     confined = std::max(confined, std::abs(elastic_twist(eng)));
   }
+  std::printf("trunk twist %.3g rad, confined %.3g rad, lag %.3g rad\n", trunk_noise, confined, lag);
   EXPECT_GT(confined, 100.0 * std::max(trunk_noise, 1e-6));
   EXPECT_GT(lag, 0.05);
 }

@@ -94,7 +94,7 @@ struct Settings {
   // relaxation
   double force_tolerance_n = 1e-5;      // [N] Newton stops when nodal forces are below this
   int max_iterations = 60;              // Newton iterations per substep
-  int plain_newton_iterations = 0;      // after this many, each line-search trial also re-solves
+  int plain_newton_iterations = 2;      // after this many, each line-search trial also re-solves
                                         // the positions at the trial rotations (slower, robust)
   int step_iteration_budget = 400;      // Newton iterations per call (step / set_target) after which
                                         // the engine keeps the last good state and reports
