@@ -14,11 +14,10 @@
 namespace cathlab::rod {
 namespace {
 
-TEST(BlockTridiag, MatchesDenseSolve) {
-  const int n = 9, lo = 2, hi = 8;
-  std::mt19937 rng(5);
+// a random chain of n blocks (SPD diagonal blocks + 8 I, random couplings: diagonally dominant
+// enough to be SPD) and the dense matrix of rows lo..hi with per-node shifts (sp, sr)
+void random_chain(BlockTridiag& k, int n, std::mt19937& rng) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
-  BlockTridiag k;
   k.resize(n);
   for (int i = 0; i < n; ++i) {
     Mat6 a;
@@ -26,15 +25,32 @@ TEST(BlockTridiag, MatchesDenseSolve) {
     k.diag[i] = a * a.transpose() + 8.0 * Mat6::Identity();
     for (int r = 0; r < 36; ++r) k.off[i](r) = u(rng);
   }
+}
+Eigen::MatrixXd dense_of(const BlockTridiag& k, int lo, int hi, double sp = 0.0, double sr = 0.0) {
   const int nd = 6 * (hi - lo + 1);
   Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(nd, nd);
   for (int i = lo; i <= hi; ++i) {
     dense.block<6, 6>(6 * (i - lo), 6 * (i - lo)) = k.diag[i];
+    for (int c = 0; c < 3; ++c) {
+      dense(6 * (i - lo) + c, 6 * (i - lo) + c) += sp;
+      dense(6 * (i - lo) + 3 + c, 6 * (i - lo) + 3 + c) += sr;
+    }
     if (i < hi) {
       dense.block<6, 6>(6 * (i - lo), 6 * (i + 1 - lo)) = k.off[i];
       dense.block<6, 6>(6 * (i + 1 - lo), 6 * (i - lo)) = k.off[i].transpose();
     }
   }
+  return dense;
+}
+
+TEST(BlockTridiag, MatchesDenseSolve) {
+  const int n = 9, lo = 2, hi = 8;
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  BlockTridiag k;
+  random_chain(k, n, rng);
+  const int nd = 6 * (hi - lo + 1);
+  const Eigen::MatrixXd dense = dense_of(k, lo, hi);
   std::vector<Vec6> b(n), x(n), y(n);
   Eigen::VectorXd bd(nd);
   for (int i = lo; i <= hi; ++i) {
@@ -124,23 +140,10 @@ TEST(BlockTridiag, AllLengthsAndIndefiniteAnywhere) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   for (int n = 1; n <= 9; ++n) {
     BlockTridiag k;
-    k.resize(n + 1);
-    for (int i = 0; i <= n; ++i) {
-      Mat6 a;
-      for (int r = 0; r < 36; ++r) a(r) = u(rng);
-      k.diag[i] = a * a.transpose() + 8.0 * Mat6::Identity();
-      for (int r = 0; r < 36; ++r) k.off[i](r) = u(rng);
-    }
+    random_chain(k, n + 1, rng);
     const int lo = 1, hi = n;  // block 0 is outside the range and must be ignored
     const int nd = 6 * n;
-    Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(nd, nd);
-    for (int i = lo; i <= hi; ++i) {
-      dense.block<6, 6>(6 * (i - lo), 6 * (i - lo)) = k.diag[i];
-      if (i < hi) {
-        dense.block<6, 6>(6 * (i - lo), 6 * (i + 1 - lo)) = k.off[i];
-        dense.block<6, 6>(6 * (i + 1 - lo), 6 * (i - lo)) = k.off[i].transpose();
-      }
-    }
+    const Eigen::MatrixXd dense = dense_of(k, lo, hi);
     std::vector<Vec6> b(n + 1, Vec6::Zero()), x(n + 1, Vec6::Zero());
     Eigen::VectorXd bd(nd);
     for (int i = lo; i <= hi; ++i) {
@@ -175,28 +178,11 @@ TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
     std::uniform_real_distribution<double> u(-1.0, 1.0);
     for (int n = 24; n <= 66; n += (n < 40 || n > 56) ? 1 : 3) {
       BlockTridiag k;
-      k.resize(n + 1);
-      for (int i = 0; i <= n; ++i) {
-        Mat6 a;
-        for (int r = 0; r < 36; ++r) a(r) = u(rng);
-        k.diag[i] = a * a.transpose() + 8.0 * Mat6::Identity();
-        for (int r = 0; r < 36; ++r) k.off[i](r) = u(rng);
-      }
+      random_chain(k, n + 1, rng);
       const int lo = 1, hi = n;
       const double sp = 0.5, sr = 0.25;
       const int nd = 6 * n;
-      Eigen::MatrixXd dense = Eigen::MatrixXd::Zero(nd, nd);
-      for (int i = lo; i <= hi; ++i) {
-        dense.block<6, 6>(6 * (i - lo), 6 * (i - lo)) = k.diag[i];
-        for (int c = 0; c < 3; ++c) {
-          dense(6 * (i - lo) + c, 6 * (i - lo) + c) += sp;
-          dense(6 * (i - lo) + 3 + c, 6 * (i - lo) + 3 + c) += sr;
-        }
-        if (i < hi) {
-          dense.block<6, 6>(6 * (i - lo), 6 * (i + 1 - lo)) = k.off[i];
-          dense.block<6, 6>(6 * (i + 1 - lo), 6 * (i - lo)) = k.off[i].transpose();
-        }
-      }
+      const Eigen::MatrixXd dense = dense_of(k, lo, hi, sp, sr);
       std::vector<Vec6> b(n + 1, Vec6::Zero()), x(n + 1, Vec6::Zero());
       Eigen::VectorXd bd(nd);
       for (int i = lo; i <= hi; ++i) {

@@ -45,13 +45,23 @@ void BM_Assemble(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(assemble(m, d, 1.0, true));
   state.SetLabel(std::string(variant_name(m.variant)) + " " + element_kernel());
 }
-void BM_FactorSolve(benchmark::State& state) {
+// the bench state's midpoint Hessian with the shift that makes it factor
+struct FactorState {
   RodModel m;
   RodData d;
-  const int n = static_cast<int>(state.range(0));
-  setup(n, Variant::midpoint, m, d);
+  int n = 0;
   double sp = 0.0, sr = 0.0;
-  find_shift(m, d, sp, sr);
+  explicit FactorState(int n_) : n(n_) {
+    setup(n, Variant::midpoint, m, d);
+    find_shift(m, d, sp, sr);
+  }
+};
+
+void BM_FactorSolve(benchmark::State& state) {
+  FactorState f(static_cast<int>(state.range(0)));
+  RodData& d = f.d;
+  const int n = f.n;
+  const double sp = f.sp, sr = f.sr;
   for (auto _ : state) {
     benchmark::DoNotOptimize(d.hess.factor(1, n, sp, sr));
     d.hess.solve(1, n, d.grad, d.step);
@@ -61,23 +71,18 @@ void BM_FactorSolve(benchmark::State& state) {
 
 // factor and solve apart (the partitioned factor's two halves)
 void BM_Factor(benchmark::State& state) {
-  RodModel m;
-  RodData d;
-  const int n = static_cast<int>(state.range(0));
-  setup(n, Variant::midpoint, m, d);
-  double sp = 0.0, sr = 0.0;
-  find_shift(m, d, sp, sr);
+  FactorState f(static_cast<int>(state.range(0)));
+  RodData& d = f.d;
+  const int n = f.n;
+  const double sp = f.sp, sr = f.sr;
   for (auto _ : state) benchmark::DoNotOptimize(d.hess.factor(1, n, sp, sr));
   state.SetLabel(element_kernel());
 }
 void BM_Solve(benchmark::State& state) {
-  RodModel m;
-  RodData d;
-  const int n = static_cast<int>(state.range(0));
-  setup(n, Variant::midpoint, m, d);
-  double sp = 0.0, sr = 0.0;
-  find_shift(m, d, sp, sr);
-  d.hess.factor(1, n, sp, sr);
+  FactorState f(static_cast<int>(state.range(0)));
+  RodData& d = f.d;
+  const int n = f.n;
+  d.hess.factor(1, n, f.sp, f.sr);
   for (auto _ : state) {
     d.hess.solve(1, n, d.grad, d.step);
     benchmark::DoNotOptimize(d.step[n].data());
