@@ -16,6 +16,20 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
   set_source_files_properties(src/element_soa_avx512.cpp PROPERTIES COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-psabi")
   target_compile_definitions(cathlab_rod PRIVATE CATHLAB_ROD_X86_KERNELS)
 endif()
+# the fuzz build instruments everything for libFuzzer + ASan; in the packed kernels (always-inlined
+# pack arithmetic over stack arrays) that instrumentation took clang ~6 min and 3.4 GB per file
+# (CI, session 3). They are pure arithmetic on arrays the caller sized and the fuzz targets reach
+# them only through the rod solver, so they are built uninstrumented there; the ASan stage (GCC)
+# still checks them.
+if(CATHLAB_FUZZ)
+  foreach(f src/element_soa_sse2.cpp src/element_soa_avx2.cpp src/element_soa_avx512.cpp)
+    get_source_file_property(opts ${f} COMPILE_OPTIONS)
+    if(NOT opts)
+      set(opts "")
+    endif()
+    set_source_files_properties(${f} PROPERTIES COMPILE_OPTIONS "${opts};-fno-sanitize=all")
+  endforeach()
+endif()
 target_include_directories(cathlab_rod PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_rod PUBLIC Eigen3::Eigen cathlab_shared)
 cathlab_warnings(cathlab_rod)
