@@ -13,6 +13,7 @@
 #include "cathlab/rig/sim_rig.hpp"
 #include "cathlab/session/adapt.hpp"
 #include "cathlab/session/session.hpp"
+#include "tube_session.hpp"
 
 namespace cathlab::session {
 namespace {
@@ -74,12 +75,7 @@ class KeyPlayer final : public FrontEnd {
 };
 
 TEST(SessionFrontEnd, CArmZoomAndRoadmapKeysChangeTheStateAndThePicture) {
-  SessionConfig cfg;
-  cfg.scene = "builtin:straight_tube";
-  cfg.catheters = {"straight"};
-  cfg.catheter_length_m = 0.3;
-  cfg.width = cfg.height = 64;
-  cfg.png_every = 0;
+  SessionConfig cfg = testing::tube_session(0.3);
   cfg.always_fluoro = true;
   cfg.fluoro.noise = false;
   cfg.fluoro.filter_weight = 1.0;

@@ -18,6 +18,7 @@
 #include "cathlab/render_io/png.hpp"
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/sim_rig.hpp"
+#include "tube_session.hpp"
 
 namespace cathlab::session {
 namespace {
@@ -200,12 +201,7 @@ namespace fs = std::filesystem;
 // the rig is unplugged (and power-cycled) mid-push: the HUD shows the link lost, the catheter
 // holds, and when the rig is back the motion continues from the held state without a jump
 TEST(SessionLink, UnplugHoldsAndReconnectsWithoutAJump) {
-  SessionConfig cfg;
-  cfg.scene = "builtin:straight_tube";
-  cfg.catheters = {"straight"};
-  cfg.catheter_length_m = 0.4;
-  cfg.width = cfg.height = 64;
-  cfg.png_every = 0;
+  SessionConfig cfg = testing::tube_session(0.4);
   rig::SimRigConfig sc;
   // the replugged rig comes back on a new pty: the host opens a symlink that follows it
   sc.symlink = (fs::temp_directory_path() / ("cathlab_session_rig_" + std::to_string(::getpid()))).string();
@@ -259,12 +255,8 @@ namespace {
 // keys from a front end: next catheter at frame 6, reset at frame 20. The engine is rebuilt /
 // reset on the physics thread, the log says so, and the whole thing replays bit for bit.
 TEST(SessionKeys, CatheterChangeAndResetAreLoggedAndReplay) {
-  SessionConfig cfg;
-  cfg.scene = "builtin:straight_tube";
+  SessionConfig cfg = testing::tube_session(0.3);
   cfg.catheters = {"straight", "vertebral"};
-  cfg.catheter_length_m = 0.3;
-  cfg.width = cfg.height = 64;
-  cfg.png_every = 0;
   rig::SimRigConfig sc;
   rig::SimRig sim(sc);
   const auto cal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);

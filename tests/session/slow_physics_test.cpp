@@ -18,6 +18,7 @@
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/sim_rig.hpp"
 #include "cathlab/session/session.hpp"
+#include "tube_session.hpp"
 
 namespace cathlab::session {
 namespace {
@@ -60,12 +61,7 @@ struct Watch {
 };
 
 SessionConfig base_config() {
-  SessionConfig cfg;
-  cfg.scene = "builtin:straight_tube";
-  cfg.catheters = {"straight"};
-  cfg.catheter_length_m = 0.3;
-  cfg.width = cfg.height = 64;
-  cfg.png_every = 0;
+  SessionConfig cfg = testing::tube_session(0.3);
   cfg.fluoro.noise_seed = 3;
   cfg.frames = 300;  // 20 s: a bound only, the watch ends the run
   return cfg;
