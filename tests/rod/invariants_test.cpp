@@ -4,9 +4,13 @@
 
 #include <atomic>
 #include <cstdlib>
+#include <cmath>
 #include <cstring>
+#include <limits>
+#include <string>
 #include <new>
 
+#include "cathlab/rod/assemble.hpp"
 #include "cathlab/rod/solver.hpp"
 #include "scenes.hpp"
 
@@ -111,6 +115,35 @@ TEST(Invariants, InternalForcesBalanceTheLoads) {
   EXPECT_LT(t.norm(), 1e-9 * scale);
   // and the free nodes are in equilibrium
   for (int i = 1; i < m.nnode(); ++i) EXPECT_LT(d.grad[i].norm(), 1e-6 * scale);
+}
+
+// a potential with a finite value whose gradient is NaN at one point: the assembly must report
+// the state as unusable (+inf) although the energy is finite, with every element kernel
+struct NanGradientAt : ExternalPotential {
+  Vec3 at;
+  void sample(const Vec3& p, double, PotentialSample& o) const override {
+    if ((p - at).norm() < 1e-4) o.gradient.y() = std::nan("");
+  }
+};
+
+TEST(Invariants, NonFiniteGradientAloneMakesTheAssemblyInfinite) {
+  RodModel m = test::straight_rod(40, Variant::midpoint);
+  RodData d;
+  make_data(m, d);
+  NanGradientAt pot;
+  d.potential = &pot;
+  d.gauss_points = 1;
+  const std::string before = element_kernel();
+  for (const char* k : {"scalar", "sse2", "avx2", "avx512"}) {
+    if (!set_element_kernel(k)) continue;
+    for (int e : {0, 17, 38}) {
+      pot.at = 0.5 * (d.pos[e] + d.pos[e + 1]);  // element e's one Gauss point
+      EXPECT_EQ(assemble(m, d, 1.0, true), std::numeric_limits<double>::infinity()) << k << " element " << e;
+      pot.at = Vec3(1e3, 1e3, 1e3);  // nowhere near: finite
+      EXPECT_TRUE(std::isfinite(assemble(m, d, 1.0, true))) << k;
+    }
+  }
+  set_element_kernel(before.c_str());
 }
 
 }  // namespace

@@ -127,7 +127,14 @@ double assemble(const RodModel& m, RodData& d, double lf, bool hessian) {
 double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const std::vector<Vec3>& pos,
                    const std::vector<Mat3>& rot, const std::vector<Vec3>& spin) {
   const int lo = d.first, hi = m.nnode() - 1;
-  for (int i = lo; i <= hi; ++i) d.grad[i].setZero();
+  const int k = kernel_for(m.variant);
+  const bool packed = k > 0 && hi > lo;
+  // the packed kernel assigns every gradient but grad[lo]; the scalar loop adds to all
+  if (packed) {
+    d.grad[lo].setZero();
+  } else {
+    for (int i = lo; i <= hi; ++i) d.grad[i].setZero();
+  }
   // element blocks are assigned where they are the first contribution (off[e], diag[e+1])
   // instead of zeroing everything first: same sums in the same order
   if (hessian) {
@@ -138,7 +145,7 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
   const Gauss& gr = gauss_rule(d.gauss_points);
   // elastic part first, over all elements (packed or scalar kernel), then potential and loads:
   // both kernels make the same sums in the same order
-  if (const int k = kernel_for(m.variant); k > 0 && hi > lo) {
+  if (packed) {
     soa::Views v = views(m, pos, rot);
     v.diag = d.hess.diag.data()->data();
     v.off = d.hess.off.data()->data();
@@ -164,10 +171,11 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
       d.grad[e + 1] += ev.grad_b;
     }
   }
-  for (int e = lo; e < hi; ++e) {
+  const bool gravity = d.gravity.squaredNorm() > 0.0;
+  for (int e = lo; e < hi && (gravity || d.potential != nullptr); ++e) {
     const ElementProps& ep = m.elem[e];
     // distributed dead load, consistent (linear) lumping
-    if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
+    if (gravity && ep.mass_per_m > 0.0) {
       const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;  // [N] per node
       e_load -= q.dot(pos[e] + pos[e + 1]);
       d.grad[e].head<3>() -= q;
@@ -191,19 +199,22 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
       }
     }
   }
+  // nodal loads, and the finiteness of the whole gradient in the same pass: 0 * g is 0 for
+  // every finite g and NaN for inf / NaN, so one sum tells (no branch per entry)
+  Vec6 nonfinite = Vec6::Zero();
   for (int i = lo; i <= hi; ++i) {
     const Vec3 f = lf * d.force[i], t = lf * d.torque[i];
     e_load -= f.dot(pos[i]) + t.dot(spin[i]);
-    d.grad[i].head<3>() -= f;
-    d.grad[i].tail<3>() -= t;
+    Vec6& g = d.grad[i];
+    g.head<3>() -= f;
+    g.tail<3>() -= t;
+    nonfinite += 0.0 * g;
   }
   d.elastic_energy = e_el;
   d.potential_energy = e_pot;
   d.load_energy = e_load;
   const double e = e_el + e_pot + e_load;
-  if (!std::isfinite(e)) return std::numeric_limits<double>::infinity();
-  for (int i = lo; i <= hi; ++i)
-    if (!d.grad[i].allFinite()) return std::numeric_limits<double>::infinity();
+  if (!std::isfinite(e) || !std::isfinite(nonfinite.sum())) return std::numeric_limits<double>::infinity();
   return e;
 }
 
@@ -221,9 +232,10 @@ double energy_at(const RodModel& m, const RodData& d, double lf, const std::vect
       e += 0.5 * s.dot(detail::kmul(m.elem[el].k, s));
     }
   }
-  for (int el = lo; el < hi; ++el) {
+  const bool gravity = d.gravity.squaredNorm() > 0.0;
+  for (int el = lo; el < hi && (gravity || d.potential != nullptr); ++el) {
     const ElementProps& ep = m.elem[el];
-    if (d.gravity.squaredNorm() > 0.0 && ep.mass_per_m > 0.0) {
+    if (gravity && ep.mass_per_m > 0.0) {
       const Vec3 q = lf * ep.mass_per_m * ep.length * 0.5 * d.gravity;
       e -= q.dot(pos[el] + pos[el + 1]);
     }
