@@ -124,6 +124,33 @@ TEST(Contrast, MixFractionFollowsInjectionAndBloodFlow) {
   EXPECT_NEAR(ct2.concentration(0, 8), c_mix * (1.0 - std::exp(-dur / p.washout_time_constant_s)), 1e-9);
 }
 
+TEST(Contrast, KnownMeanFlowReplacesTheVelocityRule) {
+  // the same injection into the trunk with the trunk's mean flow given: c_mix = Q / (Q + q)
+  Anatomy a = testing::y_tree();
+  ContrastParams p;
+  const double q_rule = p.mean_to_peak_flow * 0.5 * M_PI * 0.005 * 0.005;
+  a.vessels[0].mean_flow_m3_s = 0.25 * q_rule;  // a far more pulsatile vessel than the rule's
+  const double dur = p.bolus_volume_m3 / p.injection_rate_m3_s;
+  const double lag = 1.0 - std::exp(-dur / p.washout_time_constant_s);
+  ContrastTransport ct(a, p);
+  ASSERT_TRUE(ct.start_injection(0.0, {0.0, 0.0, -0.03}));
+  ct.update(ct.transit_time(0, 8) + dur);
+  const double c_mix = p.injection_rate_m3_s / (p.injection_rate_m3_s + 0.25 * q_rule);
+  EXPECT_NEAR(ct.concentration(0, 8), c_mix * lag, 1e-9);
+  // and denser than the rule would make it
+  EXPECT_GT(ct.concentration(0, 8), p.injection_rate_m3_s / (p.injection_rate_m3_s + q_rule) * lag * 1.5);
+  // unknown (0) or bad values
+  a.vessels[1].mean_flow_m3_s = -1e-6;
+  try {
+    ContrastTransport bad(a, p);
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("vessels[1].mean_flow_m3_s"), std::string::npos) << e.what();
+  }
+  a.vessels[1].mean_flow_m3_s = std::nan("");
+  EXPECT_THROW(ContrastTransport(a, p), std::invalid_argument);
+}
+
 TEST(Contrast, BadAnatomyNamesTheField) {
   Anatomy a = testing::y_tree();
   a.vessels[2].radius_m[4] = -1.0;

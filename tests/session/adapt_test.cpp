@@ -3,6 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
+#include "cathlab/render/contrast.hpp"
+
 #include "cathlab/nav/engine.hpp"
 #include "cathlab/session/session.hpp"
 #include "cathlab/vessel/builtin.hpp"
@@ -33,6 +37,41 @@ TEST(Adapt, AnatomyFollowsTheTreeInRenderFrame) {
   const int desc = scene->tree.find("descending_aorta"), asc = scene->tree.find("ascending_aorta");
   ASSERT_GE(desc, 0);
   EXPECT_LT(a.vessels[desc].centreline_m.front().y(), a.vessels[asc].centreline_m.back().y());
+}
+
+TEST(Adapt, AortaCarriesTheCardiacOutputAndAnAortogramIsNotOverDiluted) {
+  const auto scene = load_scene("builtin:aortic_arch_I");
+  const render::Anatomy a = to_anatomy(*scene, 2e-3);
+  const int arch = scene->tree.find("aortic_arch"), desc = scene->tree.find("descending_aorta");
+  ASSERT_GE(arch, 0);
+  ASSERT_GE(desc, 0);
+  EXPECT_NEAR(a.vessels[arch].mean_flow_m3_s * 6e4, 5.0, 1e-12);  // L/min
+  // conservation: the descending aorta carries less than the arch, the difference is what
+  // the supra-aortic branches take (two carotids + two subclavians: 1.33 L/min)
+  EXPECT_NEAR((a.vessels[arch].mean_flow_m3_s - a.vessels[desc].mean_flow_m3_s) * 6e4, 1.33, 1e-9);
+  // the demo's 15 mL/s aortogram at the arch top mixes into 83 mL/s, not the velocity rule's
+  // ~190 mL/s: at least 1.8x denser than that rule at the arch's own radius
+  render::ContrastParams p;
+  p.injection_rate_m3_s = 15e-6;
+  p.bolus_volume_m3 = 20e-6;
+  const auto& v = a.vessels[arch];
+  const std::size_t mid = v.centreline_m.size() / 2;
+  const double r = v.radius_m[mid];
+  const double q_rule = p.mean_to_peak_flow * v.blood_velocity_m_s * M_PI * r * r;
+  render::ContrastTransport ct(a, p);
+  ASSERT_TRUE(ct.start_injection(0.0, v.centreline_m[mid]));
+  const double dur = p.bolus_volume_m3 / p.injection_rate_m3_s;
+  ct.update(dur + 0.05);
+  const double lag = 1.0 - std::exp(-dur / p.washout_time_constant_s);
+  const int downstream = static_cast<int>(mid) + (v.flow_toward_end ? 2 : -2);
+  const double c = ct.concentration(arch, downstream);
+  const double c_rule = p.injection_rate_m3_s / (p.injection_rate_m3_s + q_rule) * lag;
+  EXPECT_GT(c, 1.8 * c_rule) << "c " << c << " rule " << c_rule << " (r " << r * 1e3 << " mm)";
+  EXPECT_LT(c, p.max_mix_fraction);
+  // vessels without a known figure keep the rule (0)
+  const int lsa = scene->tree.find("left_subclavian");
+  ASSERT_GE(lsa, 0);
+  EXPECT_EQ(a.vessels[lsa].mean_flow_m3_s, 0.0);
 }
 
 TEST(Adapt, PoseIsTheActiveNodesWithTheTipLast) {

@@ -44,6 +44,9 @@ void validate(const Anatomy& anatomy) {
     if (!(vs.blood_velocity_m_s > 0.0) || !std::isfinite(vs.blood_velocity_m_s)) {
       fail(f + ".blood_velocity_m_s", "must be positive and finite");
     }
+    if (!(vs.mean_flow_m3_s >= 0.0) || !std::isfinite(vs.mean_flow_m3_s)) {
+      fail(f + ".mean_flow_m3_s", "must be zero (unknown) or positive, and finite");
+    }
   }
   // parents must form a forest (no cycles)
   for (int v = 0; v < nv; ++v) {

@@ -100,7 +100,10 @@ bool ContrastTransport::start_injection(double t, const Eigen::Vector3d& tip) {
     }
   }
   const double r = vs.radius_m[loc.segment] + loc.fraction * (vs.radius_m[loc.segment + 1] - vs.radius_m[loc.segment]);
-  const double q_blood = params_.mean_to_peak_flow * vs.blood_velocity_m_s * M_PI * r * r;
+  // the vessel's own mean flow where the anatomy knows it: the peak-velocity rule's ratio is
+  // the carotid's, and the aorta's flow is far more pulsatile (mean / (peak x area) ~ 0.1)
+  const double q_blood = vs.mean_flow_m3_s > 0.0 ? vs.mean_flow_m3_s
+                                                 : params_.mean_to_peak_flow * vs.blood_velocity_m_s * M_PI * r * r;
   const double q = params_.injection_rate_m3_s;
   p.c_mix = std::min(params_.max_mix_fraction, q / (q + q_blood));
   p.tau_max_s = 0.0;

@@ -17,6 +17,16 @@ double blood_velocity_for(const std::string& n) {
   return 0.5;
 }
 
+double mean_flow_for(const std::string& n) {
+  auto has = [&](const char* s) { return n.find(s) != std::string::npos; };
+  constexpr double kPerMin = 1e-3 / 60.0;  // L/min -> m^3/s
+  constexpr double kCardiacOutput = 5.0 * kPerMin, kCca = 0.415 * kPerMin, kSubclavian = 0.25 * kPerMin;
+  if (has("ascending") || has("arch")) return kCardiacOutput;
+  if (has("descending") || has("abdominal") || has("thoracic_aorta")) return kCardiacOutput - 2.0 * (kCca + kSubclavian);
+  if (has("common_carotid")) return kCca;
+  return 0.0;
+}
+
 render::Anatomy to_anatomy(const vessel::Scene& scene, double spacing_m) {
   render::Anatomy a;
   const auto& tree = scene.tree;
@@ -27,6 +37,7 @@ render::Anatomy to_anatomy(const vessel::Scene& scene, double spacing_m) {
     rv.parent = v.parent;
     rv.flow_toward_end = v.flow == vessel::Flow::along_s;
     rv.blood_velocity_m_s = blood_velocity_for(v.name);
+    rv.mean_flow_m3_s = mean_flow_for(v.name);
     for (const auto& s : tree.sample(i, spacing_m)) {
       rv.centreline_m.push_back(lps_to_render(s.p_W));
       rv.radius_m.push_back(s.r_m);

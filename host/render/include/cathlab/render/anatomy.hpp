@@ -20,6 +20,9 @@ struct Vessel {
   int parent = -1;                            // vessel this one branches off, -1 for a root
   bool flow_toward_end = true;                // blood runs from sample 0 to sample n-1
   double blood_velocity_m_s = 0.5;            // speed of the contrast front in this vessel [m/s]
+  // time-mean volume flow [m^3/s] where it is known (it sets how much blood dilutes a bolus
+  // injected here); 0: estimated as mean_to_peak_flow x velocity x lumen area (contrast.hpp)
+  double mean_flow_m3_s = 0.0;
 };
 
 struct Anatomy {

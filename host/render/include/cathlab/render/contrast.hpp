@@ -8,8 +8,9 @@
 // branches are unreachable and never see contrast.
 //
 // A bolus injected at rate Q for duration D mixes with the blood flow at the tip,
-// c_mix = Q / (Q + k u pi r^2) with k the mean-to-peak flow ratio (u is the peak velocity of
-// §5.1), and reaches sample i as a rectangular pulse delayed by tau_i,
+// c_mix = Q / (Q + q) with q the vessel's mean flow (Vessel::mean_flow_m3_s) or, where the
+// anatomy does not give one, q = k u pi r^2 with k the mean-to-peak flow ratio (u is the peak
+// velocity of §5.1), and reaches sample i as a rectangular pulse delayed by tau_i,
 // smoothed by a first-order lag of time constant T_w (dispersion and washout):
 //
 //   c_i(t) = c_mix (1 - exp(-s/T_w))                       0 <= s <= D,   s = t - t0 - tau_i

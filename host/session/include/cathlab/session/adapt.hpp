@@ -21,6 +21,18 @@ inline Eigen::Vector3d lps_to_render(const Eigen::Vector3d& p) { return {p.x(), 
 // are estimates between the listed ones)
 double blood_velocity_for(const std::string& vessel_name);
 
+// time-mean volume flow [m^3/s] by vessel name where a figure is known, 0 elsewhere (the
+// contrast model then estimates it from the peak velocity):
+//   ascending aorta and arch: the cardiac output, 5.0 L/min (resting adult: HR 70 x SV 70 mL,
+//     PhysiologyWeb; CMR cardiac index 3.1-3.3 L/min/m^2, Carlsson et al., JCMR 2012;14:51);
+//   common carotid: 415 mL/min (REFERENCES 5.1, PMID 9356614);
+//   descending and abdominal aorta: the output less both common carotids and both subclavians
+//     (250 mL/min each, our estimate for resting arms) = 3.67 L/min; the renal and visceral
+//     branches are not taken off the abdominal aorta (the scenes do not carry them).
+// The velocity rule would give the arch ~190 mL/s against the ~83 mL/s the heart pumps, and
+// dilute an aortogram twice too much.
+double mean_flow_for(const std::string& vessel_name);
+
 // every vessel sampled every spacing_m along its centreline (ends included)
 render::Anatomy to_anatomy(const vessel::Scene& scene, double spacing_m = 2e-3);
 
