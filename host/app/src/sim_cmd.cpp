@@ -32,6 +32,8 @@ void usage() {
       "  --alpha N/m^2          wall stiffness (default from the engine settings)\n"
       "  --head-element-mm X, --head-region-mm X, --shaft-element-mm X, --tolerance-n X\n"
       "  --placement tangential|rigid|none, --relaxation newton|semi_implicit\n"
+      "  --friction MU          catheter-wall Coulomb friction (default 0: frictionless, as the paper)\n"
+      "  --friction-slip-mm X   slip at which friction reaches MU N (default 0.05)\n"
       "  --list                 the catheter library\n");
 }
 
@@ -97,6 +99,10 @@ int sim_main(int argc, char** argv) {
         settings.head_region_m = num("--head-region-mm", val()) * 1e-3;
       } else if (a == "--shaft-element-mm") {
         settings.shaft_element_m = num("--shaft-element-mm", val()) * 1e-3;
+      } else if (a == "--friction") {
+        settings.wall_friction = num("--friction", val());
+      } else if (a == "--friction-slip-mm") {
+        settings.friction_slip_m = num("--friction-slip-mm", val()) * 1e-3;
       } else if (a == "--tolerance-n") {
         settings.force_tolerance_n = num("--tolerance-n", val());
       } else if (a == "--placement") {
@@ -136,9 +142,9 @@ int sim_main(int argc, char** argv) {
     } else {
       std::printf("# scene %s, catheter %s (%d nodes), start %.1f mm, roll %.3f rad\n", scene->name.c_str(),
                   cdef.name.c_str(), eng.node_count(), start_mm, roll);
-      std::printf("%5s %4s %9s %8s %9s %9s %9s %-24s %8s %8s %8s %4s %5s %4s %4s %2s %8s\n", "step", "line", "ins_mm",
+      std::printf("%5s %4s %9s %8s %9s %9s %9s %-24s %8s %8s %8s %4s %5s %4s %4s %2s %8s %8s\n", "step", "line", "ins_mm",
                   "twist", "tip_x_mm", "tip_y_mm", "tip_z_mm", "tip_vessel", "pen_mm", "fmax_N", "fsum_N", "cont", "iter",
-                  "sub", "halv", "ok", "ms");
+                  "sub", "halv", "ok", "ms", "push_N");
     }
     int failed = 0;
     double worst_pen = -1e300, total_ms = 0.0;
@@ -154,16 +160,17 @@ int sim_main(int argc, char** argv) {
             "%s\n    {\"step\": %zu, \"line\": %d, \"inserted_mm\": %.4f, \"twist_rad\": %.5f, \"tip_mm\": [%.4f, %.4f, %.4f], "
             "\"tip_vessel\": \"%s\", \"max_penetration_mm\": %.5f, \"max_wall_force_n\": %.6g, \"total_wall_force_n\": %.6g, "
             "\"contact_nodes\": %d, \"newton_iterations\": %d, \"substeps\": %d, \"halvings\": %d, \"ok\": %s, "
-            "\"reached\": %s, \"solve_ms\": %.4f}",
+            "\"reached\": %s, \"solve_ms\": %.4f, \"insertion_force_n\": %.6g}",
             k ? "," : "", k + 1, mv.line, r.inserted_m * 1e3, r.twist_rad, r.tip_W.x() * 1e3, r.tip_W.y() * 1e3,
             r.tip_W.z() * 1e3, vname(r.tip_vessel).c_str(), r.max_penetration_m * 1e3, r.max_wall_force_n,
             r.total_wall_force_n, r.contact_nodes, r.newton_iterations, r.substeps, r.halvings, r.ok ? "true" : "false",
-            r.reached ? "true" : "false", r.solve_time_s * 1e3);
+            r.reached ? "true" : "false", r.solve_time_s * 1e3, r.insertion_force_n);
       } else {
-        std::printf("%5zu %4d %9.3f %8.4f %9.3f %9.3f %9.3f %-24s %8.4f %8.4f %8.4f %4d %5d %4d %4d %2d %8.3f\n", k + 1,
+        std::printf("%5zu %4d %9.3f %8.4f %9.3f %9.3f %9.3f %-24s %8.4f %8.4f %8.4f %4d %5d %4d %4d %2d %8.3f %8.4f\n", k + 1,
                     mv.line, r.inserted_m * 1e3, r.twist_rad, r.tip_W.x() * 1e3, r.tip_W.y() * 1e3, r.tip_W.z() * 1e3,
                     vname(r.tip_vessel).c_str(), r.max_penetration_m * 1e3, r.max_wall_force_n, r.total_wall_force_n,
-                    r.contact_nodes, r.newton_iterations, r.substeps, r.halvings, r.ok ? 1 : 0, r.solve_time_s * 1e3);
+                    r.contact_nodes, r.newton_iterations, r.substeps, r.halvings, r.ok ? 1 : 0, r.solve_time_s * 1e3,
+                    r.insertion_force_n);
       }
     }
     if (json) {

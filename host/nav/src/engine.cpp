@@ -24,6 +24,12 @@ void save(State& st) {
   st.save_twist = st.twist_rad;
 }
 
+// the clamp's reaction along the access direction: the gradient at the insertion node is the
+// force the catheter exerts there (the last assembly is the converged state's, relax.cpp)
+double insertion_force(const Model& m, const State& st) {
+  return st.rod.grad[st.rod.first].head<3>().dot(m.access_dir);
+}
+
 void restore(const Model& m, State& st) {
   rod::RodData& d = st.rod;
   std::copy(st.save_pos.begin(), st.save_pos.end(), d.pos.begin());
@@ -103,8 +109,10 @@ const StepReport& Engine::reset(double inserted_m, double twist_rad) {
   st.inserted_m = ins0;
   st.twist_rad = twist_rad;
   st.warnings = 0;
+  st.report.friction_samples = wall_->anchor_friction(st.rod, st.rodm);
   relax(m, st, *wall_);
   measure(m, st, *wall_);
+  st.report.insertion_force_n = insertion_force(m, st);
   st.target_inserted_m = ins0;
   st.target_twist_rad = twist_rad;
   set_target(inserted_m, twist_rad);
@@ -131,6 +139,8 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
   State& st = state_;
   const int old_first = st.rod.first;
   const bool was_free = st.free_equilibrium && m.settings.rigid_when_free;
+  // friction is anchored at the state this substep starts from (wall.hpp)
+  st.report.friction_samples = wall_->anchor_friction(st.rod, st.rodm);
   const rod::Vec6 x1 = feed(m, st, inserted_m, twist_rad);
   // elements fed in straight must be unstrained too (a preformed head comes in straightened)
   bool free_now = was_free;
@@ -140,6 +150,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
     ++st.rigid_substeps;
     st.tangent_ok = false;
     measure(m, st, *wall_);
+    st.report.insertion_force_n = 0.0;
     if (std::isfinite(st.report.max_penetration_m) && st.report.max_penetration_m <= m.settings.max_penetration_m)
       return true;
   } else if (free_now) {
@@ -174,6 +185,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
     ++st.failed_unconverged;
     return false;
   }
+  st.report.insertion_force_n = insertion_force(m, st);
   if (!(std::isfinite(st.report.max_penetration_m) && st.report.max_penetration_m <= m.settings.max_penetration_m)) {
     ++st.failed_outside;
     return false;

@@ -20,6 +20,8 @@ std::string validate_settings(const Settings& s) {
   if (s.gauss_points < 1 || s.gauss_points > 4) return "settings.gauss_points must be 1..4";
   if (!pos(s.sheath_clearance_m)) return "settings.sheath_clearance_m must be > 0";
   if (!(s.contact_distance_m >= 0.0)) return "settings.contact_distance_m must be >= 0";
+  if (!(s.wall_friction >= 0.0) || !(s.wall_friction <= 2.0)) return "settings.wall_friction must be 0..2";
+  if (!pos(s.friction_slip_m)) return "settings.friction_slip_m must be > 0";
   if (!pos(s.max_push_substep_m)) return "settings.max_push_substep_m must be > 0";
   if (!pos(s.max_twist_substep_rad)) return "settings.max_twist_substep_rad must be > 0";
   if (s.max_halvings < 0 || s.max_halvings > 30) return "settings.max_halvings must be 0..30";

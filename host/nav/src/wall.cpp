@@ -10,7 +10,66 @@ WallPotential::WallPotential(const Model& m) : m_(m) {
   opt_.alpha = m.settings.wall_alpha;
   opt_.hessian = m.settings.wall_hessian;
   slots_.resize(4 * static_cast<size_t>(m.nnode()));
+  anchors_.resize(slots_.size());
   m_nnode_ = m.nnode();
+  mu_ = m.settings.wall_friction;
+  eps_ = m.settings.friction_slip_m;
+}
+
+namespace {
+// the rod's Gauss abscissae on [0, 1] (assemble.cpp), in its order, for ng = 1..4
+const double* gauss_abscissae(int ng) {
+  static const double x1[1] = {0.5};
+  static const double x2[2] = {0.5 - 0.28867513459481287, 0.5 + 0.28867513459481287};
+  static const double x3[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
+  static const double x4[4] = {0.5 - 0.4305681557970263, 0.5 - 0.1699905217924281, 0.5 + 0.1699905217924281,
+                               0.5 + 0.4305681557970263};
+  return ng == 1 ? x1 : ng == 2 ? x2 : ng == 3 ? x3 : x4;
+}
+}  // namespace
+
+void WallPotential::add_friction(std::size_t k, const rod::Vec3& p, rod::PotentialSample& out) const {
+  const Anchor& a = anchors_[k];
+  if (!(a.lam > 0.0)) return;
+  const rod::Mat3 P = rod::Mat3::Identity() - a.n * a.n.transpose();
+  const rod::Vec3 u = P * (p - a.p0);
+  const double s = u.norm(), c = mu_ * a.lam;
+  if (s < eps_) {
+    out.value += c * s * s / (2.0 * eps_);
+    out.gradient += (c / eps_) * u;
+    out.hessian += (c / eps_) * P;
+  } else {
+    out.value += c * (s - 0.5 * eps_);
+    out.gradient += (c / s) * u;
+    out.hessian += (c / s) * (P - u * u.transpose() / (s * s));
+  }
+}
+
+int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const {
+  for (Anchor& a : anchors_) a.lam = 0.0;
+  anchored_ = 0;
+  if (!(mu_ > 0.0)) return 0;
+  const int ng = std::clamp(d.gauss_points, 1, 4);
+  const double* xs = gauss_abscissae(ng);
+  const int hi = rod.nnode() - 1;
+  int anchored = 0;
+  for (int e = d.first; e < hi; ++e) {
+    const double r = rod.elem[e].radius;
+    for (int g = 0; g < ng; ++g) {
+      const rod::Vec3 p = (1.0 - xs[g]) * d.pos[e] + xs[g] * d.pos[e + 1];
+      const std::size_t k = static_cast<std::size_t>(e * ng + g) % slots_.size();
+      Slot& sl = slots_[k];
+      if (certainly_inside(sl, p, r)) continue;
+      WallSample w;
+      query_into(sl, p, r, w);
+      const double lam = w.gradient.norm();
+      if (!(lam > 0.0) || !std::isfinite(lam)) continue;
+      anchors_[k] = Anchor{p, w.gradient / lam, lam};
+      ++anchored;
+    }
+  }
+  anchored_ = anchored;
+  return anchored;
 }
 
 bool WallPotential::in_sheath(const rod::Vec3& p, double radius) const {
@@ -107,17 +166,22 @@ void WallPotential::query(const rod::Vec3& p, double radius, const vessel::Hint*
 }
 
 void WallPotential::sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
-  Slot& sl = slots_[static_cast<size_t>(base_ + cursor_ % per_pass_) % slots_.size()];
+  const std::size_t k = static_cast<size_t>(base_ + cursor_ % per_pass_) % slots_.size();
+  Slot& sl = slots_[k];
   ++cursor_;
   if (certainly_inside(sl, p, radius)) {
     ++skipped;
-    return;  // `out` arrives zeroed: no potential, no force, no stiffness
+    // `out` arrives zeroed: no wall potential, force or stiffness; the lagged friction of a
+    // sample that touched at the substep's start still holds it
+    if (mu_ > 0.0) add_friction(k, p, out);
+    return;
   }
   WallSample w;
   query_into(sl, p, radius, w);
   out.value = w.value;
   out.gradient = w.gradient;
   out.hessian = w.hessian;
+  if (mu_ > 0.0) add_friction(k, p, out);
 }
 
 }  // namespace cathlab::nav
@@ -125,14 +189,9 @@ void WallPotential::sample(const rod::Vec3& p, double radius, rod::PotentialSamp
 namespace cathlab::nav {
 
 bool WallPotential::certainly_free(const rod::RodData& d, const rod::RodModel& rod) const {
-  // the rod's Gauss abscissae on [0, 1] (assemble.cpp), in its order
-  static const double x1[1] = {0.5};
-  static const double x2[2] = {0.5 - 0.28867513459481287, 0.5 + 0.28867513459481287};
-  static const double x3[3] = {0.5 - 0.3872983346207417, 0.5, 0.5 + 0.3872983346207417};
-  static const double x4[4] = {0.5 - 0.4305681557970263, 0.5 - 0.1699905217924281, 0.5 + 0.1699905217924281,
-                               0.5 + 0.4305681557970263};
-  const int ng = d.gauss_points <= 1 ? 1 : d.gauss_points >= 4 ? 4 : d.gauss_points;
-  const double* xs = ng == 1 ? x1 : ng == 2 ? x2 : ng == 3 ? x3 : x4;
+  if (anchored_ > 0) return false;  // lagged friction holds samples that touched at the start
+  const int ng = std::clamp(d.gauss_points, 1, 4);
+  const double* xs = gauss_abscissae(ng);
   const int hi = rod.nnode() - 1;
   for (int e = d.first; e < hi; ++e) {
     const double r = rod.elem[e].radius;

@@ -34,6 +34,20 @@ struct WallSample {
 // elements first..n-1, Gauss points in order, the same count in every pass), so a slot is the
 // same material point across substeps and feeds; a wrong slot would only make a bound fail. Behind the access plane the union is at most the
 // sheath's distance, so a sample inside the sheath lumen is zero without a tree query.
+//
+// Friction (Settings::wall_friction = mu > 0; the paper is frictionless). Coulomb friction is
+// not a potential, so it enters as a lagged one per substep (the incremental-potential view of
+// friction used by IPC): at the substep's start every sample in contact records its anchor p0,
+// the wall normal n and its normal load lam = |wall gradient| [N/m]; during the substep the
+// sample's slip u = P (p - p0), P = I - n n^T, adds
+//   D(u) = mu lam f(|u|),  f(s) = s^2 / (2 eps) for s < eps, s - eps / 2 beyond (eps = friction_slip_m)
+// to the wall potential: a tangential force mu lam u / max(|u|, eps), i.e. Coulomb's mu N at
+// sliding and a stiff spring (regularised stick) below eps of slip, with the PSD Hessian
+// mu lam P / eps (s < eps) or mu lam (P - u u^T / s^2) / s (s >= eps). Energy, gradient and
+// Hessian stay consistent, so Newton and its energy line search are unchanged; the lag (normal
+// load and contact set of the previous substep) is the price, and it vanishes with the substep.
+// Left out: the rotational part of the slip (twisting a catheter against the wall is
+// frictionless here, as the potential sees only centreline points).
 class WallPotential final : public rod::ExternalPotential {
  public:
   explicit WallPotential(const Model& m);
@@ -55,6 +69,11 @@ class WallPotential final : public rod::ExternalPotential {
   void query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const;
   // rod's interface: warm-started by the previous sample (the rod asks along the catheter)
   void sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const override;
+  // friction: the anchors of a substep from the state it starts at (d, rod: the active rod);
+  // a no-op (anchors off) when mu = 0. Returns the number of anchored samples.
+  int anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const;
+  // the friction's share of the last sample()s is in their value; for tests: mu and eps
+  double friction_mu() const { return mu_; }
   void set_alpha(double alpha) { opt_.alpha = alpha; }
   double alpha() const { return opt_.alpha; }
   mutable long long queries = 0;  // tree queries made
@@ -95,7 +114,17 @@ class WallPotential final : public rod::ExternalPotential {
     refresh_foot(sl, w);
   }
   void refresh_foot(Slot& sl, const WallSample& w) const;
+  struct Anchor {
+    rod::Vec3 p0 = rod::Vec3::Zero();
+    rod::Vec3 n = rod::Vec3::UnitX();
+    double lam = 0.0;  // [N/m] normal load density at the anchor; 0: no friction here
+  };
+  // adds the lagged friction of slot k at p to out (nothing when the anchor is off)
+  void add_friction(std::size_t k, const rod::Vec3& p, rod::PotentialSample& out) const;
   mutable std::vector<Slot> slots_;  // (4 * nnode)
+  mutable std::vector<Anchor> anchors_;  // (4 * nnode), the slots' indices
+  double mu_ = 0.0, eps_ = 1.0;
+  mutable int anchored_ = 0;  // anchors with lam > 0
   int m_nnode_ = 0;
   mutable int cursor_ = 0, per_pass_ = 1, gauss_ = 1, base_ = 0;
 };

@@ -28,6 +28,9 @@ struct StepReport {
   double max_penetration_m = 0.0; // [m] largest signed wall distance over nodes and midpoints (<= 0: inside)
   double max_wall_force_n = 0.0;  // [N] largest nodal wall force
   double total_wall_force_n = 0.0;// [N] sum of nodal wall force magnitudes
+  double insertion_force_n = 0.0; // [N] axial force the hand holds at the sheath: > 0 pushing
+                                  // (the catheter resists being fed), < 0 pulling; 0 when free
+  int friction_samples = 0;       // wall samples held by friction in the last substep
   int contact_nodes = 0;          // nodes with d > -contact_distance
   int newton_iterations = 0;      // all substeps
   int substeps = 0;               // accepted substeps

@@ -79,6 +79,12 @@ struct Settings {
   int gauss_points = 3;           // per element for the wall potential (1..4)
   double sheath_clearance_m = 0.25e-3;  // [m] sheath lumen radius minus catheter radius
   double contact_distance_m = 0.05e-3;  // [m] a node with d > -this counts as touching (placement)
+  // Coulomb friction between catheter and wall (not in the paper, which leaves it out: Sec. 5).
+  // mu = 0: frictionless, as the paper. Lagged (wall.hpp): the normal load and the contact
+  // set are the previous substep's, the slip is measured from there, and below
+  // friction_slip_m of slip the friction is a spring (regularised stick)
+  double wall_friction = 0.0;           // [-] mu, tangential / normal force at sliding
+  double friction_slip_m = 0.05e-3;     // [m] slip at which the friction reaches mu N
   // steps
   Placement placement = Placement::tangential;
   bool rigid_when_free = true;          // a converged catheter with no wall load anywhere is stress
