@@ -63,6 +63,14 @@ TEST(SessionLog, RoundTripIsBitExact) {
   EXPECT_EQ(b.frames[0].link, render::LinkStatus::kStale);
   EXPECT_EQ(b.catheters, a.catheters);
   EXPECT_EQ(b.trajectory_hash, a.trajectory_hash);
+  EXPECT_EQ(b.wall_friction, 0.0);
+  // a run with friction keeps it (the replay must run the same physics); a log without the
+  // line is frictionless
+  SessionLog c = a;
+  c.wall_friction = 0.1 + 1.0 / 3.0;
+  write_log(path, c);
+  EXPECT_EQ(read_log(path).wall_friction, c.wall_friction);
+  std::filesystem::remove(path);
 }
 
 void expect_error(const std::string& text, const std::string& needle) {
@@ -84,6 +92,8 @@ TEST(SessionLog, BadInputNamesLineAndField) {
   expect_error(head + "s 0 0 0 nan 0 0 0 0 0 0\n", "not a finite number");
   expect_error(head + "f 0 0 3 1 0 0 0 0 0.25 0 0 0 1\ntrajectory 0\n", "refers to a step not in the log");
   expect_error(head, "no 'trajectory' line");
+  expect_error(head + "friction -0.1\ntrajectory 0\n", "field 'wall_friction' must be >= 0");
+  expect_error(head + "friction x\ntrajectory 0\n", "field 'wall_friction' is not a finite number");
 }
 
 }  // namespace

@@ -31,7 +31,7 @@ const char* kUsage =
     "usage: cathlab run [--scene FILE|builtin:NAME] [--catheter NAME[,NAME...]] [--port P | --simulated]\n"
     "                   [--script MOVES] [--calibration FILE] [--headless] [--frames N] [--out DIR]\n"
     "                   [--size PX] [--fps HZ] [--every K] [--keep-every-png] [--fluoro] [--instructor]\n"
-    "                   [--replay LOG]\n"
+    "                   [--friction MU] [--replay LOG]\n"
     "  --scene        vessel scene (default builtin:aortic_arch_I, right femoral access)\n"
     "  --catheter     catheter(s) by library name or file, the first loaded; N cycles\n"
     "                 (default berenstein,cobra_c2,vertebral,straight; data/catheters/)\n"
@@ -45,6 +45,8 @@ const char* kUsage =
     "                 counted; --replay DIR/session.log regenerates every frame bit for bit)\n"
     "  --fluoro       x-ray on without a pedal\n"
     "  --instructor   second panel: 3D view of vessels and catheter (window and PNGs twice as wide)\n"
+    "  --friction MU  catheter-wall Coulomb friction (default 0: frictionless, as the paper;\n"
+    "                 docs/nav.md \"Friction\"); the session log keeps it for --replay\n"
     "  --replay LOG   replay a session log (no rig, no clock): same trajectory bit for bit\n"
     "keys (window): F/Space fluoro, C contrast, R roadmap, arrows C-arm, =/- zoom, PgUp/PgDn table,\n"
     "               N next catheter, Backspace reset, W/S push/pull, Esc quit\n";
@@ -187,6 +189,7 @@ int run_main(int argc, char** argv) {
       else if (a == "--keep-every-png") cfg.keep_every_png = true;
       else if (a == "--instructor") cfg.instructor = true;
       else if (a == "--replay") replay_path = value("a session log");
+      else if (a == "--friction") cfg.nav.wall_friction = number("a friction coefficient");
       else if (a == "--help" || a == "-h") { std::printf("%s", kUsage); return 0; }
       else { std::fprintf(stderr, "run: unknown option '%s'\n%s", a.c_str(), kUsage); return 2; }
     } catch (const std::exception& e) {

@@ -25,6 +25,7 @@ void write_log(const std::string& path, const SessionLog& log) {
   std::fprintf(f, "cathlab-session-log 1\nscene %s\ncatheters", log.scene.c_str());
   for (const auto& c : log.catheters) std::fprintf(f, " %s", c.c_str());
   std::fprintf(f, "\nimage %d %d %a\n", log.width, log.height, log.frame_hz);
+  if (log.wall_friction != 0.0) std::fprintf(f, "friction %a\n", log.wall_friction);
   for (const auto& s : log.steps) {
     std::fprintf(f, "s %" PRId64 " %d %d %a %a %u %u %a %a %a\n", s.step, s.catheter, s.reset ? 1 : 0,
                  s.target_inserted_m, s.target_twist_rad, s.inputs, s.rig_seq, s.tip_W.x(), s.tip_W.y(), s.tip_W.z());
@@ -93,6 +94,9 @@ SessionLog parse_log(const std::string& text, const std::string& origin) {
       log.width = static_cast<int>(f.i(1, "width"));
       log.height = static_cast<int>(f.i(2, "height"));
       log.frame_hz = f.d(3, "frame_hz");
+    } else if (k == "friction") {
+      log.wall_friction = f.d(1, "wall_friction");
+      if (!(log.wall_friction >= 0.0)) throw std::runtime_error(f.where + ": field 'wall_friction' must be >= 0");
     } else if (k == "s") {
       StepRecord s;
       s.step = f.i(1, "step");

@@ -438,6 +438,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   res.log.width = cfg.width;
   res.log.height = cfg.height;
   res.log.frame_hz = cfg.frame_hz;
+  res.log.wall_friction = cfg.nav.wall_friction;
 
   // snapshot slots sized once: the pose never has more nodes than the rod
   Latest<Snapshot> latest;
@@ -633,6 +634,7 @@ SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg_in) {
   cfg.width = log.width;
   cfg.height = log.height;
   cfg.frame_hz = log.frame_hz;
+  cfg.nav.wall_friction = log.wall_friction;
   validate(cfg);
   auto scene = load_scene(cfg.scene);
   Sim sim(scene, cfg.catheters, cfg.catheter_length_m, cfg.nav);

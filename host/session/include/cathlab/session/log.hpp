@@ -51,6 +51,8 @@ struct SessionLog {
   std::vector<std::string> catheters;
   int width = 512, height = 512;
   double frame_hz = 15.0;
+  double wall_friction = 0.0;  // nav::Settings::wall_friction of the run ("friction" line; logs
+                               // from before it have none: frictionless)
   std::vector<StepRecord> steps;
   std::vector<FrameRecord> frames;
   std::uint64_t trajectory_hash = 0;
