@@ -1,6 +1,7 @@
 // friction tests: the lagged Coulomb wall friction (wall.hpp) is a consistent potential in both
-// regimes (stick spring and sliding), obeys Coulomb's law in steady sliding (the hand's push force
-// is mu times the normal load), and mu = 0 is the frictionless engine exactly.
+// regimes (stick spring and sliding), in positions and in the section's rotation; it obeys
+// Coulomb's law in steady sliding (the hand's push force is mu N, its twisting torque mu N R),
+// and mu = 0 is the frictionless engine exactly.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -81,6 +82,49 @@ TEST(Friction, SlidingPushForceIsMuTimesTheNormalLoad) {
   }
 }
 
+struct Twisting {
+  double torque_nm = 0.0;  // insertion torque after the turn
+  double normal_n = 0.0;   // total wall force then
+  bool ok = true;
+};
+
+// the hockey-stick head in the straight tube (its contacts on the wall), then the hub turned
+// by `turn` in 0.1 rad steps
+Twisting twist_in_tube(double mu, double turn) {
+  Engine e(testing::scene(vessel::straight_tube_scene(0.25, 0.004)), stick_head(0.3), friction_settings(mu));
+  e.reset(0.08, 0.0);
+  Twisting r;
+  const int steps = static_cast<int>(std::lround(turn / 0.1));
+  for (int k = 0; k < steps; ++k) {
+    const StepReport& rep = e.step(0.0, 0.1);
+    r.ok = r.ok && rep.ok && rep.reached;
+  }
+  r.torque_nm = e.report().insertion_torque_nm;
+  r.normal_n = e.report().total_wall_force_n;
+  return r;
+}
+
+TEST(Friction, TwistingTorqueIsMuTimesTheNormalLoadAtTheWallRadius) {
+  // turning the hub sweeps the bent head round the tube: its contacts slide round the wall,
+  // so the friction is mu N along the circumference at the wall radius R (4 mm) from the axis,
+  // and the hub holds mu N R about the axis (the normal forces point at the axis: no moment).
+  // This needs the section's rotation in the slip: the surface at the contact moves by the
+  // centreline's sweep (R - r) dphi plus the section's own turn r dphi. Measured: 0.9974 at
+  // mu 0.1 and 0.3; without the section's turn in the slip the friction would act at R - r,
+  // 0.79 of this.
+  const double wall_r = 0.004;
+  const Twisting free = twist_in_tube(0.0, 2.0);
+  ASSERT_TRUE(free.ok);
+  ASSERT_GT(free.normal_n, 0.01) << "the head must touch the wall";
+  EXPECT_LT(std::abs(free.torque_nm), 0.01 * wall_r * free.normal_n) << free.torque_nm;
+  for (double mu : {0.1, 0.3}) {
+    const Twisting tw = twist_in_tube(mu, 2.0);
+    ASSERT_TRUE(tw.ok) << mu;
+    EXPECT_NEAR(tw.torque_nm / (mu * wall_r * tw.normal_n), 1.0, 0.02)
+        << "mu " << mu << " torque " << tw.torque_nm << " N m, normal " << tw.normal_n << " N";
+  }
+}
+
 TEST(Friction, FrictionlessIsThePaperEngineBitForBit) {
   // mu = 0 adds nothing anywhere: the same trajectory to the last bit as before friction existed
   // (the default settings), pushing through contact
@@ -111,8 +155,14 @@ void check_consistency(double slip_m) {
   ASSERT_GT(anchored, 0);
   // slide every active node along the axis (the friction's tangent direction) and a little
   // across it, so the samples slip by about slip_m
+  // and turn them about it by as much again at the surface (the section's rotation slips too)
   const rod::Vec3 t = e.model().access_dir, q = t.unitOrthogonal();
-  for (int i = d.first + 1; i < e.node_count(); ++i) d.pos[i] += slip_m * t + 0.2 * slip_m * q;
+  const double turn = slip_m / e.model().rod.elem.back().radius;
+  for (int i = d.first + 1; i < e.node_count(); ++i) {
+    d.pos[i] += slip_m * t + 0.2 * slip_m * q;
+    rod::rotate_left(d.rot[i], turn * t);
+    d.spin[i] += turn * t;
+  }
   d.potential = &wall;
   d.gauss_points = e.model().settings.gauss_points;
   const int ng = std::clamp(d.gauss_points, 1, 4);
@@ -146,9 +196,48 @@ void check_consistency(double slip_m) {
       for (int r = 0; r < 3; ++r)
         EXPECT_NEAR(col[r], h0.diag[i](r, c), 1e-4 * hscale) << "node " << i << " row " << r << " col " << c;
     }
+    // rotation DOFs: the increment the Newton step applies (rotate_left and spin += it)
+    for (int c = 0; c < 3; ++c) {
+      const double hr = 1e-6;  // [rad]: r hr ~ 1e-9 m of surface slip
+      rod::RodData dp = d, dm = d;
+      rod::rotate_left(dp.rot[i], hr * rod::Vec3::Unit(c));
+      dp.spin[i] += hr * rod::Vec3::Unit(c);
+      rod::rotate_left(dm.rot[i], -hr * rod::Vec3::Unit(c));
+      dm.spin[i] -= hr * rod::Vec3::Unit(c);
+      const double fd = (energy(dp) - energy(dm)) / (2.0 * hr);
+      const double scale = g0[i].tail<3>().norm() + 1e-9;
+      EXPECT_NEAR(fd, g0[i][3 + c], 2e-4 * scale) << "node " << i << " rot dof " << c << " slip " << slip_m;
+    }
     ++checked;
   }
   EXPECT_GT(checked, 0);
+  // the friction's spin terms in the matrix: the rotation rows of the diagonal block against
+  // gradient differences in the spin alone (the rod's own rotation Hessian is checked in
+  // tests/rod; here the part that depends on spin only)
+  for (int i = d.first + 1; i < e.node_count(); ++i) {
+    if (!st.contact[i]) continue;
+    for (int c = 0; c < 3; ++c) {
+      const double hs = 1e-5;  // [rad]: 8 nm of surface slip (1e-7 was rounding-limited: 1.4e-4 off)
+      rod::RodData dp = d, dm = d;
+      dp.spin[i] += hs * rod::Vec3::Unit(c);
+      dm.spin[i] -= hs * rod::Vec3::Unit(c);
+      wall.begin_passes(dp.first, ng);
+      rod::assemble(st.rodm, dp, 1.0, false);
+      wall.begin_passes(dm.first, ng);
+      rod::assemble(st.rodm, dm, 1.0, false);
+      const rod::Vec6 col = (dp.grad[i] - dm.grad[i]) / (2.0 * hs);
+      // column 3 + c of the assembled diagonal block minus the elastic part, which does not
+      // depend on spin: the friction's (p, spin) and (spin, spin) blocks
+      rod::RodData de = d;
+      de.potential = nullptr;
+      rod::assemble(st.rodm, de, 1.0, true);
+      const rod::Vec6 fric = h0.diag[i].col(3 + c) - de.hess.diag[i].col(3 + c);
+      // the wall's own (position-only) terms are zero in these columns
+      const double sc = fric.cwiseAbs().maxCoeff() + 1e-12;
+      for (int r = 0; r < 6; ++r) EXPECT_NEAR(col[r], fric[r], 1e-4 * sc) << "node " << i << " row " << r << " spin col " << c;
+    }
+    break;  // one contact node is enough for the matrix
+  }
 }
 
 TEST(Friction, StickSpringIsConsistentWithFiniteDifferences) { check_consistency(2e-5); }

@@ -142,9 +142,9 @@ int sim_main(int argc, char** argv) {
     } else {
       std::printf("# scene %s, catheter %s (%d nodes), start %.1f mm, roll %.3f rad\n", scene->name.c_str(),
                   cdef.name.c_str(), eng.node_count(), start_mm, roll);
-      std::printf("%5s %4s %9s %8s %9s %9s %9s %-24s %8s %8s %8s %4s %5s %4s %4s %2s %8s %8s\n", "step", "line", "ins_mm",
+      std::printf("%5s %4s %9s %8s %9s %9s %9s %-24s %8s %8s %8s %4s %5s %4s %4s %2s %8s %8s %9s\n", "step", "line", "ins_mm",
                   "twist", "tip_x_mm", "tip_y_mm", "tip_z_mm", "tip_vessel", "pen_mm", "fmax_N", "fsum_N", "cont", "iter",
-                  "sub", "halv", "ok", "ms", "push_N");
+                  "sub", "halv", "ok", "ms", "push_N", "twist_mNm");
     }
     int failed = 0;
     double worst_pen = -1e300, total_ms = 0.0;
@@ -160,17 +160,17 @@ int sim_main(int argc, char** argv) {
             "%s\n    {\"step\": %zu, \"line\": %d, \"inserted_mm\": %.4f, \"twist_rad\": %.5f, \"tip_mm\": [%.4f, %.4f, %.4f], "
             "\"tip_vessel\": \"%s\", \"max_penetration_mm\": %.5f, \"max_wall_force_n\": %.6g, \"total_wall_force_n\": %.6g, "
             "\"contact_nodes\": %d, \"newton_iterations\": %d, \"substeps\": %d, \"halvings\": %d, \"ok\": %s, "
-            "\"reached\": %s, \"solve_ms\": %.4f, \"insertion_force_n\": %.6g}",
+            "\"reached\": %s, \"solve_ms\": %.4f, \"insertion_force_n\": %.6g, \"insertion_torque_nm\": %.6g}",
             k ? "," : "", k + 1, mv.line, r.inserted_m * 1e3, r.twist_rad, r.tip_W.x() * 1e3, r.tip_W.y() * 1e3,
             r.tip_W.z() * 1e3, vname(r.tip_vessel).c_str(), r.max_penetration_m * 1e3, r.max_wall_force_n,
             r.total_wall_force_n, r.contact_nodes, r.newton_iterations, r.substeps, r.halvings, r.ok ? "true" : "false",
-            r.reached ? "true" : "false", r.solve_time_s * 1e3, r.insertion_force_n);
+            r.reached ? "true" : "false", r.solve_time_s * 1e3, r.insertion_force_n, r.insertion_torque_nm);
       } else {
-        std::printf("%5zu %4d %9.3f %8.4f %9.3f %9.3f %9.3f %-24s %8.4f %8.4f %8.4f %4d %5d %4d %4d %2d %8.3f %8.4f\n", k + 1,
+        std::printf("%5zu %4d %9.3f %8.4f %9.3f %9.3f %9.3f %-24s %8.4f %8.4f %8.4f %4d %5d %4d %4d %2d %8.3f %8.4f %9.4f\n", k + 1,
                     mv.line, r.inserted_m * 1e3, r.twist_rad, r.tip_W.x() * 1e3, r.tip_W.y() * 1e3, r.tip_W.z() * 1e3,
                     vname(r.tip_vessel).c_str(), r.max_penetration_m * 1e3, r.max_wall_force_n, r.total_wall_force_n,
                     r.contact_nodes, r.newton_iterations, r.substeps, r.halvings, r.ok ? 1 : 0, r.solve_time_s * 1e3,
-                    r.insertion_force_n);
+                    r.insertion_force_n, r.insertion_torque_nm * 1e3);
       }
     }
     if (json) {

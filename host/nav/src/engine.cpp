@@ -26,8 +26,9 @@ void save(State& st) {
 
 // the clamp's reaction along the access direction: the gradient at the insertion node is the
 // force the catheter exerts there (the last assembly is the converged state's, relax.cpp)
-double insertion_force(const Model& m, const State& st) {
-  return st.rod.grad[st.rod.first].head<3>().dot(m.access_dir);
+void set_insertion_load(const Model& m, State& st) {
+  st.report.insertion_force_n = st.rod.grad[st.rod.first].head<3>().dot(m.access_dir);
+  st.report.insertion_torque_nm = st.rod.grad[st.rod.first].tail<3>().dot(m.access_dir);
 }
 
 void restore(const Model& m, State& st) {
@@ -112,7 +113,7 @@ const StepReport& Engine::reset(double inserted_m, double twist_rad) {
   st.report.friction_samples = wall_->anchor_friction(st.rod, st.rodm);
   relax(m, st, *wall_);
   measure(m, st, *wall_);
-  st.report.insertion_force_n = insertion_force(m, st);
+  set_insertion_load(m, st);
   st.target_inserted_m = ins0;
   st.target_twist_rad = twist_rad;
   set_target(inserted_m, twist_rad);
@@ -151,6 +152,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
     st.tangent_ok = false;
     measure(m, st, *wall_);
     st.report.insertion_force_n = 0.0;
+    st.report.insertion_torque_nm = 0.0;
     if (std::isfinite(st.report.max_penetration_m) && st.report.max_penetration_m <= m.settings.max_penetration_m)
       return true;
   } else if (free_now) {
@@ -185,7 +187,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
     ++st.failed_unconverged;
     return false;
   }
-  st.report.insertion_force_n = insertion_force(m, st);
+  set_insertion_load(m, st);
   if (!(std::isfinite(st.report.max_penetration_m) && st.report.max_penetration_m <= m.settings.max_penetration_m)) {
     ++st.failed_outside;
     return false;

@@ -28,21 +28,33 @@ const double* gauss_abscissae(int ng) {
 }
 }  // namespace
 
-void WallPotential::add_friction(std::size_t k, const rod::Vec3& p, rod::PotentialSample& out) const {
+void WallPotential::add_friction(std::size_t k, const rod::Vec3& p, const rod::Vec3& spin,
+                                 rod::PotentialSample& out) const {
   const Anchor& a = anchors_[k];
   if (!(a.lam > 0.0)) return;
   const rod::Mat3 P = rod::Mat3::Identity() - a.n * a.n.transpose();
-  const rod::Vec3 u = P * (p - a.p0);
+  // u = J_p (p - p0) + J_s (spin - spin0), J_p = P, J_s = -r [n]x (already tangential)
+  const rod::Mat3 Js = -a.radius * rod::hat(a.n);
+  const rod::Vec3 u = P * (p - a.p0) + Js * (spin - a.spin0);
   const double s = u.norm(), c = mu_ * a.lam;
+  rod::Vec3 gu;
+  rod::Mat3 hu;
   if (s < eps_) {
     out.value += c * s * s / (2.0 * eps_);
-    out.gradient += (c / eps_) * u;
-    out.hessian += (c / eps_) * P;
+    gu = (c / eps_) * u;
+    hu = (c / eps_) * P;
   } else {
     out.value += c * (s - 0.5 * eps_);
-    out.gradient += (c / s) * u;
-    out.hessian += (c / s) * (P - u * u.transpose() / (s * s));
+    gu = (c / s) * u;
+    hu = (c / s) * (P - u * u.transpose() / (s * s));
   }
+  // hu lives in the tangent plane (P hu P = hu), so J_p^T hu J_p = hu
+  out.gradient += gu;
+  out.hessian += hu;
+  out.has_spin = true;
+  out.spin_gradient += Js.transpose() * gu;
+  out.hessian_ps += hu * Js;
+  out.hessian_ss += Js.transpose() * hu * Js;
 }
 
 int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const {
@@ -64,7 +76,8 @@ int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& r
       query_into(sl, p, r, w);
       const double lam = w.gradient.norm();
       if (!(lam > 0.0) || !std::isfinite(lam)) continue;
-      anchors_[k] = Anchor{p, w.gradient / lam, lam};
+      const rod::Vec3 spin = (1.0 - xs[g]) * d.spin[e] + xs[g] * d.spin[e + 1];
+      anchors_[k] = Anchor{p, spin, w.gradient / lam, r, lam};
       ++anchored;
     }
   }
@@ -165,23 +178,32 @@ void WallPotential::query(const rod::Vec3& p, double radius, const vessel::Hint*
   }
 }
 
-void WallPotential::sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
+std::size_t WallPotential::wall_sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
   const std::size_t k = static_cast<size_t>(base_ + cursor_ % per_pass_) % slots_.size();
   Slot& sl = slots_[k];
   ++cursor_;
   if (certainly_inside(sl, p, radius)) {
     ++skipped;
-    // `out` arrives zeroed: no wall potential, force or stiffness; the lagged friction of a
-    // sample that touched at the substep's start still holds it
-    if (mu_ > 0.0) add_friction(k, p, out);
-    return;
+    return k;  // `out` arrives zeroed: no potential, no force, no stiffness
   }
   WallSample w;
   query_into(sl, p, radius, w);
   out.value = w.value;
   out.gradient = w.gradient;
   out.hessian = w.hessian;
-  if (mu_ > 0.0) add_friction(k, p, out);
+  return k;
+}
+
+void WallPotential::sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
+  wall_sample(p, radius, out);
+}
+
+void WallPotential::sample_with_spin(const rod::Vec3& p, const rod::Vec3& spin, double radius,
+                                     rod::PotentialSample& out) const {
+  const std::size_t k = wall_sample(p, radius, out);
+  // the lagged friction also holds a sample that is now certainly inside but touched at the
+  // substep's start
+  if (mu_ > 0.0) add_friction(k, p, spin, out);
 }
 
 }  // namespace cathlab::nav

@@ -46,8 +46,10 @@ struct WallSample {
 // mu lam P / eps (s < eps) or mu lam (P - u u^T / s^2) / s (s >= eps). Energy, gradient and
 // Hessian stay consistent, so Newton and its energy line search are unchanged; the lag (normal
 // load and contact set of the previous substep) is the price, and it vanishes with the substep.
-// Left out: the rotational part of the slip (twisting a catheter against the wall is
-// frictionless here, as the potential sees only centreline points).
+// The slip includes the section's rotation: the surface point at the contact sits at r n from
+// the axis, so a rotation dspin (the rod's accumulated rotation, interpolated like p) since the
+// anchor moves it by r dspin x n, and u = P (p - p0) - r [n]x (spin - spin0): twisting against
+// the wall costs torque mu lam r per length and the tip lags the hub.
 class WallPotential final : public rod::ExternalPotential {
  public:
   explicit WallPotential(const Model& m);
@@ -69,6 +71,10 @@ class WallPotential final : public rod::ExternalPotential {
   void query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const;
   // rod's interface: warm-started by the previous sample (the rod asks along the catheter)
   void sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const override;
+  // with friction: the slip includes the section's rotation since the anchor (the surface point
+  // at the contact, r n from the axis, moves by r dspin x n)
+  void sample_with_spin(const rod::Vec3& p, const rod::Vec3& spin, double radius,
+                        rod::PotentialSample& out) const override;
   // friction: the anchors of a substep from the state it starts at (d, rod: the active rod);
   // a no-op (anchors off) when mu = 0. Returns the number of anchored samples.
   int anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const;
@@ -116,11 +122,15 @@ class WallPotential final : public rod::ExternalPotential {
   void refresh_foot(Slot& sl, const WallSample& w) const;
   struct Anchor {
     rod::Vec3 p0 = rod::Vec3::Zero();
+    rod::Vec3 spin0 = rod::Vec3::Zero();
     rod::Vec3 n = rod::Vec3::UnitX();
-    double lam = 0.0;  // [N/m] normal load density at the anchor; 0: no friction here
+    double radius = 0.0;  // [m] catheter radius at the sample
+    double lam = 0.0;     // [N/m] normal load density at the anchor; 0: no friction here
   };
-  // adds the lagged friction of slot k at p to out (nothing when the anchor is off)
-  void add_friction(std::size_t k, const rod::Vec3& p, rod::PotentialSample& out) const;
+  // adds the lagged friction of slot k at (p, spin) to out (nothing when the anchor is off)
+  void add_friction(std::size_t k, const rod::Vec3& p, const rod::Vec3& spin, rod::PotentialSample& out) const;
+  // the wall part of a sample through slot k (the bounds or a query)
+  std::size_t wall_sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const;
   mutable std::vector<Slot> slots_;  // (4 * nnode)
   mutable std::vector<Anchor> anchors_;  // (4 * nnode), the slots' indices
   double mu_ = 0.0, eps_ = 1.0;

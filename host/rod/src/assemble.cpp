@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <utility>
 
 #include "element.hpp"
 #include "element_soa.hpp"
@@ -187,7 +188,7 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
         const double s = gr.x[g], wl = gr.w[g] * ep.length;
         const Vec3 x = (1.0 - s) * pos[e] + s * pos[e + 1];
         PotentialSample ps;
-        d.potential->sample(x, ep.radius, ps);
+        d.potential->sample_with_spin(x, (1.0 - s) * spin[e] + s * spin[e + 1], ep.radius, ps);
         e_pot += wl * ps.value;
         d.grad[e].head<3>() += wl * (1.0 - s) * ps.gradient;
         d.grad[e + 1].head<3>() += wl * s * ps.gradient;
@@ -195,6 +196,20 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
           d.hess.diag[e].topLeftCorner<3, 3>() += wl * (1.0 - s) * (1.0 - s) * ps.hessian;
           d.hess.off[e].topLeftCorner<3, 3>() += wl * (1.0 - s) * s * ps.hessian;
           d.hess.diag[e + 1].topLeftCorner<3, 3>() += wl * s * s * ps.hessian;
+        }
+        if (ps.has_spin) {  // the spin enters like the position: linear interpolation
+          d.grad[e].tail<3>() += wl * (1.0 - s) * ps.spin_gradient;
+          d.grad[e + 1].tail<3>() += wl * s * ps.spin_gradient;
+          if (hessian) {
+            const double waa = wl * (1.0 - s) * (1.0 - s), wab = wl * (1.0 - s) * s, wbb = wl * s * s;
+            const Mat3 sp = ps.hessian_ps.transpose();
+            for (auto [blk, w] : {std::pair<Mat6*, double>{&d.hess.diag[e], waa}, {&d.hess.off[e], wab},
+                                  {&d.hess.diag[e + 1], wbb}}) {
+              blk->topRightCorner<3, 3>() += w * ps.hessian_ps;
+              blk->bottomLeftCorner<3, 3>() += w * sp;
+              blk->bottomRightCorner<3, 3>() += w * ps.hessian_ss;
+            }
+          }
         }
       }
     }
@@ -243,7 +258,8 @@ double energy_at(const RodModel& m, const RodData& d, double lf, const std::vect
       for (int g = 0; g < gr.n; ++g) {
         const double s0 = gr.x[g];
         PotentialSample ps;
-        d.potential->sample((1.0 - s0) * pos[el] + s0 * pos[el + 1], ep.radius, ps);
+        d.potential->sample_with_spin((1.0 - s0) * pos[el] + s0 * pos[el + 1], (1.0 - s0) * spin[el] + s0 * spin[el + 1],
+                                      ep.radius, ps);
         e += gr.w[g] * ep.length * ps.value;
       }
     }

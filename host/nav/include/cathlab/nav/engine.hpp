@@ -30,6 +30,8 @@ struct StepReport {
   double total_wall_force_n = 0.0;// [N] sum of nodal wall force magnitudes
   double insertion_force_n = 0.0; // [N] axial force the hand holds at the sheath: > 0 pushing
                                   // (the catheter resists being fed), < 0 pulling; 0 when free
+  double insertion_torque_nm = 0.0;  // [N m] torque the hand holds about the access direction
+                                     // (> 0 resisting a positive twist); 0 when free
   int friction_samples = 0;       // wall samples held by friction in the last substep
   int contact_nodes = 0;          // nodes with d > -contact_distance
   int newton_iterations = 0;      // all substeps

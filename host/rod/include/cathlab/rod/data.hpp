@@ -17,12 +17,25 @@ struct PotentialSample {
   double value = 0.0;
   Vec3 gradient = Vec3::Zero();
   Mat3 hessian = Mat3::Zero();
+  // optional dependence on the accumulated rotation at the point (the spin interpolated like
+  // the position): e.g. the slip of a rotating section's surface in a friction potential.
+  // Only read when has_spin is set.
+  bool has_spin = false;
+  Vec3 spin_gradient = Vec3::Zero();  // d/dspin [J/m]
+  Mat3 hessian_ps = Mat3::Zero();     // d2/(dp dspin), rows p [J/m^2]
+  Mat3 hessian_ss = Mat3::Zero();     // d2/dspin2 [J/m]
 };
 class ExternalPotential {
  public:
   virtual ~ExternalPotential() = default;
   // must write finite numbers; `out` arrives zeroed
   virtual void sample(const Vec3& p, double radius, PotentialSample& out) const = 0;
+  // what the rod calls: the same with the accumulated rotation at the point; a potential that
+  // depends on it overrides this (and may set out.has_spin)
+  virtual void sample_with_spin(const Vec3& p, const Vec3& spin, double radius, PotentialSample& out) const {
+    (void)spin;
+    sample(p, radius, out);
+  }
 };
 
 // one row of B x = b (eq. 24/25) over at most two nodes. Positions enter by value and
