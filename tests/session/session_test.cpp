@@ -2,6 +2,7 @@
 // engine's tip follows the injected motion, and the log replays bit for bit.
 #include "cathlab/session/session.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -295,6 +296,36 @@ TEST(SessionKeys, CatheterChangeAndResetAreLoggedAndReplay) {
   const SessionResult rep = run_replay(res.log, cfg);
   EXPECT_TRUE(rep.replay_matched) << "first mismatch at step " << rep.replay_first_mismatch;
   EXPECT_EQ(rep.log.trajectory_hash, res.log.trajectory_hash);
+}
+
+// friction is part of the physics a log replays: a run with it replays bit for bit, the same
+// log replayed frictionless does not, and the summary reports the hand's push force
+TEST(SessionFriction, LogCarriesFrictionAndTheSummaryThePushForce) {
+  SessionLog log;
+  log.scene = "builtin:straight_tube";
+  log.catheters = {"vertebral"};
+  log.width = log.height = 32;
+  log.wall_friction = 0.2;
+  for (int i = 0; i < 60; ++i) {
+    StepRecord s;
+    s.step = i;
+    s.reset = i == 0;
+    s.target_inserted_m = 0.05 + 1e-3 * std::min(i, 50);  // 50 mm of push, then twists
+    s.target_twist_rad = 0.1 * std::max(0, i - 50);
+    log.steps.push_back(s);
+  }
+  SessionConfig cfg = testing::tube_session(0.4);
+  const SessionResult first = run_replay(log, cfg);  // the synthetic log has no tips yet
+  const SessionResult again = run_replay(first.log, cfg);
+  EXPECT_TRUE(again.replay_matched) << "first mismatch at step " << again.replay_first_mismatch;
+  SessionLog frictionless = first.log;
+  frictionless.wall_friction = 0.0;
+  const SessionResult other = run_replay(frictionless, cfg);
+  EXPECT_FALSE(other.replay_matched);
+  // the vertebral head leans on the tube wall: pushing it along costs mu N with friction
+  EXPECT_GT(first.metrics.max_push_force_n, 2.0 * other.metrics.max_push_force_n)
+      << first.metrics.max_push_force_n << " vs " << other.metrics.max_push_force_n;
+  EXPECT_GT(first.metrics.max_twist_torque_mnm, other.metrics.max_twist_torque_mnm);
 }
 
 }  // namespace

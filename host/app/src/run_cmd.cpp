@@ -128,6 +128,8 @@ void print_result(const session::SessionResult& r, const session::SessionConfig&
   for (const auto& v : m.tip_vessels_visited) std::printf(" %s", v.c_str());
   std::printf("\n  fluoro          %.1f s, contrast %.1f mL, max wall force %.3f N, max penetration %.3f mm\n",
               m.fluoro_time_s, m.contrast_used_ml, m.max_wall_force_n, m.max_penetration_mm);
+  std::printf("  hand            max push %.3f N, max twist torque %.3f mN m\n", m.max_push_force_n,
+              m.max_twist_torque_mnm);
   std::printf("  step            p50 %.3f ms  p99 %.3f ms  max %.3f ms  (%lld not reached, retried)\n", m.step_ms.p50,
               m.step_ms.p99, m.step_ms.max, static_cast<long long>(m.steps_not_reached));
   std::printf("  image           p50 %.2f ms  p99 %.2f ms\n", m.render_ms.p50, m.render_ms.p99);

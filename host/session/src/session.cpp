@@ -321,12 +321,15 @@ struct Tally {
   std::vector<double> step_ms, render_ms, latency_ms, pedal_ms;
   std::int64_t pedal_frames_max = 0, rig_samples = 0;
   double inserted_max_m = 0.0, max_force_n = 0.0, max_pen_m = -std::numeric_limits<double>::infinity();
+  double max_push_n = 0.0, max_torque_nm = 0.0;
   std::int64_t not_reached = 0;
   std::vector<int> visited;
   void step(const nav::StepReport& r) {
     step_ms.push_back(r.solve_time_s * 1e3);
     inserted_max_m = std::max(inserted_max_m, r.inserted_m);
     max_force_n = std::max(max_force_n, r.max_wall_force_n);
+    max_push_n = std::max(max_push_n, std::abs(r.insertion_force_n));
+    max_torque_nm = std::max(max_torque_nm, std::abs(r.insertion_torque_nm));
     max_pen_m = std::max(max_pen_m, r.max_penetration_m);
     if (!r.reached) ++not_reached;
     if (r.tip_vessel >= 0 && std::find(visited.begin(), visited.end(), r.tip_vessel) == visited.end())
@@ -347,6 +350,8 @@ void finish(SessionResult& res, const SessionConfig& cfg, const Tally& t, Sim& s
   m.inserted_final_mm = sim.engine().inserted_m() * 1e3;
   m.inserted_max_mm = t.inserted_max_m * 1e3;
   m.max_wall_force_n = t.max_force_n;
+  m.max_push_force_n = t.max_push_n;
+  m.max_twist_torque_mnm = t.max_torque_nm * 1e3;
   m.max_penetration_mm = std::isfinite(t.max_pen_m) ? t.max_pen_m * 1e3 : 0.0;
   m.steps_not_reached = t.not_reached;
   const auto& tree = sim.engine().model().scene->tree;
@@ -691,6 +696,8 @@ std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay
                   {"inserted_final_mm", m.inserted_final_mm},
                   {"inserted_max_mm", m.inserted_max_mm},
                   {"max_wall_force_n", m.max_wall_force_n},
+                  {"max_push_force_n", m.max_push_force_n},
+                  {"max_twist_torque_mnm", m.max_twist_torque_mnm},
                   {"max_penetration_mm", m.max_penetration_mm},
                   {"steps_not_reached", m.steps_not_reached},
                   {"tip_vessel", m.tip_vessel},

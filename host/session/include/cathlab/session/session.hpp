@@ -114,6 +114,8 @@ struct Metrics {
   double contrast_used_ml = 0.0;
   double inserted_final_mm = 0.0, inserted_max_mm = 0.0;
   double max_wall_force_n = 0.0;
+  double max_push_force_n = 0.0;        // largest |axial force| the hand held at the sheath
+  double max_twist_torque_mnm = 0.0;    // largest |torque| about the access direction [mN m]
   double max_penetration_mm = 0.0;      // largest signed wall distance seen (<= 0: inside)
   std::int64_t steps_not_reached = 0;   // set_target calls that ended short (retried next step)
   std::string tip_vessel;               // vessel the tip ended in ("" outside all)
