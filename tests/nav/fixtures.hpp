@@ -54,21 +54,25 @@ inline CatheterDef ytube_pigtail() {
   return c;
 }
 
-// an angled (hockey-stick) head for the arch: 30 deg bend of radius 25 mm, 10 mm straight
-// (the Y-tube pigtail's 3.5 mm curl does not start in the femoral sheath: reset fails there)
-inline CatheterDef arch_angled(double length_m) {
+// the straight 5 F catheter with an angled (hockey-stick) head: an arc, then a straight tip
+inline CatheterDef angled_head(double length_m, const char* name, double bend_radius_m, double bend_deg,
+                               double straight_m) {
   CatheterDef c = straight_catheter(length_m);
-  c.name = "angled_arch";
+  c.name = name;
   ShapePiece bend;
   bend.kind = ShapePiece::Kind::arc;
-  bend.radius_m = 25e-3;
-  bend.angle_rad = 30.0 * std::numbers::pi / 180.0;
+  bend.radius_m = bend_radius_m;
+  bend.angle_rad = bend_deg * std::numbers::pi / 180.0;
   c.head.push_back(bend);
   ShapePiece st;
-  st.length_m = 10e-3;
+  st.length_m = straight_m;
   c.head.push_back(st);
   return c;
 }
+
+// for the arch: 30 deg bend of radius 25 mm, 10 mm straight (the Y-tube pigtail's 3.5 mm curl
+// does not start in the femoral sheath: reset fails there)
+inline CatheterDef arch_angled(double length_m) { return angled_head(length_m, "angled_arch", 25e-3, 30.0, 10e-3); }
 
 // the Y-tube runs' discretisation: 1 mm over a 60 mm head, 2 mm shaft
 inline Settings ytube_settings() {

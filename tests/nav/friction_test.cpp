@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 
 #include "cathlab/rod/assemble.hpp"
 #include "fixtures.hpp"
@@ -16,19 +15,7 @@ namespace {
 
 // a straight 5 F catheter with a 45 degree hockey-stick head: in a 4 mm radius straight tube
 // the head is straightened against the wall, so it touches in a few places along its length
-CatheterDef stick_head(double length_m) {
-  CatheterDef c = testing::straight_catheter(length_m);
-  c.name = "stick_head";
-  ShapePiece bend;
-  bend.kind = ShapePiece::Kind::arc;
-  bend.radius_m = 10e-3;
-  bend.angle_rad = 45.0 * std::numbers::pi / 180.0;
-  c.head.push_back(bend);
-  ShapePiece st;
-  st.length_m = 8e-3;
-  c.head.push_back(st);
-  return c;
-}
+CatheterDef stick_head(double length_m) { return testing::angled_head(length_m, "stick_head", 10e-3, 45.0, 8e-3); }
 
 Settings friction_settings(double mu) {
   Settings s;
