@@ -33,18 +33,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-nav::CatheterDef straight5f(double len) {
-  nav::CatheterDef c;
-  c.name = "straight_5f";
-  c.length_m = len;
-  rod::Section s;
-  s.outer_diameter = 5.0 / 3.0 * 1e-3;
-  s.inner_diameter = 0.965e-3;
-  s.youngs_modulus = 500e6;
-  s.shear_modulus = 500e6 / 2.8;
-  c.zones.push_back({"shaft", 0.0, s});
-  return c;
-}
+nav::CatheterDef straight5f(double len) { return nav::straight_5f("straight_5f", len); }
 
 struct Method {
   const char* name;

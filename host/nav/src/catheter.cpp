@@ -86,4 +86,17 @@ const rod::Section& section_at(const CatheterDef& def, double u) {
   return def.zones.back().section;
 }
 
+CatheterDef straight_5f(const std::string& name, double length_m) {
+  CatheterDef c;
+  c.name = name;
+  c.length_m = length_m;
+  rod::Section s;
+  s.outer_diameter = 5.0 / 3.0 * 1e-3;
+  s.inner_diameter = 0.965e-3;
+  s.youngs_modulus = 500e6;
+  s.shear_modulus = 500e6 / 2.8;
+  c.zones.push_back({"shaft", 0.0, s});
+  return c;
+}
+
 }  // namespace cathlab::nav

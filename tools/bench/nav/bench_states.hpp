@@ -25,15 +25,7 @@ inline std::unique_ptr<nav::Engine> make_arch_engine(double inserted_m, const na
 
 inline std::unique_ptr<nav::Engine> make_full1m_engine(const nav::Settings& base = {}) {
   auto sc = std::make_shared<const vessel::Scene>(vessel::build_scene(vessel::straight_tube_scene(1.3, 0.004)));
-  nav::CatheterDef c;
-  c.name = "straight_1mm";
-  c.length_m = 1.2;
-  rod::Section s;
-  s.outer_diameter = 5.0 / 3.0 * 1e-3;
-  s.inner_diameter = 0.965e-3;
-  s.youngs_modulus = 500e6;
-  s.shear_modulus = 500e6 / 2.8;
-  c.zones.push_back({"shaft", 0.0, s});
+  const nav::CatheterDef c = nav::straight_5f("straight_1mm", 1.2);
   nav::Settings st = base;
   st.head_element_m = 1e-3;
   st.shaft_element_m = 1e-3;

@@ -54,4 +54,8 @@ CurvePose reference_point(const CatheterDef& def, double u_m);
 // the section at material coordinate u
 const rod::Section& section_at(const CatheterDef& def, double u_m);
 
+// a straight (no preformed head) catheter of one 5 F polymer section: OD 5/3 mm (REFERENCES 1.1,
+// Fr/3), ID 0.965 mm (0.038"), E = 500 MPa (1.3), G = E / 2.8 (nu = 0.4); the benchmarks' rod
+CatheterDef straight_5f(const std::string& name, double length_m);
+
 }  // namespace cathlab::nav
