@@ -73,6 +73,52 @@ TEST(SessionLog, RoundTripIsBitExact) {
   std::filesystem::remove(path);
 }
 
+TEST(SessionLog, JournalStreamsAndADeadRunLeavesATruncatedLog) {
+  const SessionLog a = sample_log();
+  const auto path = (std::filesystem::temp_directory_path() / "cathlab_session_journal_test.log").string();
+  {
+    // finished: the same records as write_log, steps and frames interleaved
+    LogJournal j;
+    j.open(path, a);
+    j.step(a.steps[0]);
+    j.step(a.steps[1]);
+    j.step(a.steps[2]);
+    j.frame(a.frames[0]);
+    j.finish(a.trajectory_hash);
+    const SessionLog b = read_log(path);
+    EXPECT_FALSE(b.truncated);
+    ASSERT_EQ(b.steps.size(), 3u);
+    EXPECT_EQ(b.steps[1].target_inserted_m, a.steps[1].target_inserted_m);
+    ASSERT_EQ(b.frames.size(), 1u);
+    EXPECT_EQ(b.frames[0].carm, a.frames[0].carm);
+    EXPECT_EQ(b.trajectory_hash, a.trajectory_hash);
+  }
+  {
+    // the run dies after two steps were flushed: no trajectory line
+    LogJournal j;
+    j.open(path, a);
+    j.step(a.steps[0]);
+    j.step(a.steps[1]);
+    j.flush();
+  }  // closed without finish(), as a killed process leaves it (its buffer was flushed)
+  EXPECT_THROW(read_log(path), std::runtime_error);  // not silently taken as complete
+  const SessionLog t = read_log(path, true);
+  EXPECT_TRUE(t.truncated);
+  ASSERT_EQ(t.steps.size(), 2u);
+  EXPECT_EQ(t.steps[1].tip_W, a.steps[1].tip_W);
+  // and half a line at the end (power lost mid-write) is dropped, the rest kept
+  {
+    std::FILE* f = std::fopen(path.c_str(), "a");
+    ASSERT_NE(f, nullptr);
+    std::fputs("s 2 1 1 0x1.47a", f);
+    std::fclose(f);
+  }
+  const SessionLog u = read_log(path, true);
+  EXPECT_TRUE(u.truncated);
+  EXPECT_EQ(u.steps.size(), 2u);
+  std::filesystem::remove(path);
+}
+
 void expect_error(const std::string& text, const std::string& needle) {
   try {
     parse_log(text, "t.log");

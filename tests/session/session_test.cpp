@@ -8,6 +8,8 @@
 #include <fstream>
 #include <memory>
 #include <numbers>
+#include <csignal>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <chrono>
@@ -326,6 +328,55 @@ TEST(SessionFriction, LogCarriesFrictionAndTheSummaryThePushForce) {
   EXPECT_GT(first.metrics.max_push_force_n, 2.0 * other.metrics.max_push_force_n)
       << first.metrics.max_push_force_n << " vs " << other.metrics.max_push_force_n;
   EXPECT_GT(first.metrics.max_twist_torque_mnm, other.metrics.max_twist_torque_mnm);
+}
+
+// a run that dies (kill -9: no signal handler, no destructor) keeps its log up to about its
+// last second, and that truncated log replays step by step
+TEST(SessionCrash, AKilledRunLeavesALogThatReplays) {
+  const fs::path dir = fs::temp_directory_path() / ("cathlab_session_crash_" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  const fs::path log_path = dir / "session.log";
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    // 20 s of pushing and twisting under the pedal; the parent kills it long before the end
+    SessionConfig cfg = testing::tube_session(0.4);
+    cfg.out_dir = dir.string();
+    rig::SimRigConfig sc;
+    rig::SimRig sim(sc);
+    const rig::Calibration cal =
+        rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+    sim.set_motion(std::make_shared<rig::ScriptMotion>(rig::parse_motion_script("20.0 10 20 f\n"),
+                                                       cal.insertion.scale, cal.twist.scale));
+    cfg.frames = static_cast<std::int64_t>(20.0 * cfg.frame_hz);
+    sim.start();
+    rig::LinkConfig lc;
+    lc.open = rig::port_opener({sim.port_path(), rig::PortKind::kPosix});
+    rig::Link link(lc);
+    run_live(cfg, link, cal);
+    ::_exit(0);
+  }
+  // wait for ~3 s of run on disk (the journal flushes about once a second), then kill it
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < std::chrono::seconds(15)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::error_code ec;
+    const auto size = fs::file_size(log_path, ec);
+    if (!ec && size > 60000) break;  // ~3 s of steps and frames
+  }
+  ::kill(child, SIGKILL);
+  int status = 0;
+  ::waitpid(child, &status, 0);
+  ASSERT_TRUE(WIFSIGNALED(status)) << "the run ended by itself: the test did not kill it mid-run";
+  const SessionLog log = read_log(log_path.string(), true);
+  EXPECT_TRUE(log.truncated);
+  EXPECT_GT(log.steps.size(), 100u);
+  EXPECT_GE(log.frames.size(), 15u);
+  SessionConfig rc = testing::tube_session(0.4);
+  const SessionResult rep = run_replay(log, rc);
+  EXPECT_TRUE(rep.replay_matched) << "first mismatch at step " << rep.replay_first_mismatch;
+  EXPECT_EQ(rep.metrics.steps, static_cast<std::int64_t>(log.steps.size()));
+  fs::remove_all(dir);
 }
 
 }  // namespace

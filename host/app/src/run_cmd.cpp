@@ -208,7 +208,10 @@ int run_main(int argc, char** argv) {
   try {
     if (!replay_path.empty()) {
       cfg.out_dir = out_dir;
-      const session::SessionLog log = session::read_log(replay_path);
+      const session::SessionLog log = session::read_log(replay_path, true);
+      if (log.truncated)
+        std::printf("run: %s has no trajectory line (the run died): replaying its %zu steps, checked step by step\n",
+                    replay_path.c_str(), log.steps.size());
       const auto r = session::run_replay(log, cfg);
       print_result(r, cfg);
       std::printf("  replay          %s (%zu steps, trajectory %016llx)\n",

@@ -19,25 +19,75 @@ std::uint64_t fnv1a(std::uint64_t h, const double* v, std::size_t n) {
   return h;
 }
 
+namespace {
+
+// the record formats, shared by write_log and the journal; false if the write failed
+bool put_header(std::FILE* f, const SessionLog& log) {
+  bool ok = std::fprintf(f, "cathlab-session-log 1\nscene %s\ncatheters", log.scene.c_str()) > 0;
+  for (const auto& c : log.catheters) ok = std::fprintf(f, " %s", c.c_str()) > 0 && ok;
+  ok = std::fprintf(f, "\nimage %d %d %a\n", log.width, log.height, log.frame_hz) > 0 && ok;
+  if (log.wall_friction != 0.0) ok = std::fprintf(f, "friction %a\n", log.wall_friction) > 0 && ok;
+  return ok;
+}
+bool put_step(std::FILE* f, const StepRecord& s) {
+  return std::fprintf(f, "s %" PRId64 " %d %d %a %a %u %u %a %a %a\n", s.step, s.catheter, s.reset ? 1 : 0,
+                      s.target_inserted_m, s.target_twist_rad, s.inputs, s.rig_seq, s.tip_W.x(), s.tip_W.y(),
+                      s.tip_W.z()) > 0;
+}
+bool put_frame(std::FILE* f, const FrameRecord& r) {
+  return std::fprintf(f, "f %" PRId64 " %a %" PRId64 " %d %d %d %a %a %a %a %a %a %d\n", r.frame, r.t_s, r.step,
+                      r.fluoro ? 1 : 0, r.inject ? 1 : 0, r.roadmap ? 1 : 0, r.carm.lao_rad, r.carm.cranial_rad,
+                      r.carm.field_m, r.carm.isocentre_m.x(), r.carm.isocentre_m.y(), r.carm.isocentre_m.z(),
+                      static_cast<int>(r.link)) > 0;
+}
+bool put_trajectory(std::FILE* f, std::uint64_t hash) {
+  return std::fprintf(f, "trajectory %016" PRIx64 "\n", hash) > 0;
+}
+
+}  // namespace
+
 void write_log(const std::string& path, const SessionLog& log) {
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) throw std::runtime_error(path + ": cannot write the session log");
-  std::fprintf(f, "cathlab-session-log 1\nscene %s\ncatheters", log.scene.c_str());
-  for (const auto& c : log.catheters) std::fprintf(f, " %s", c.c_str());
-  std::fprintf(f, "\nimage %d %d %a\n", log.width, log.height, log.frame_hz);
-  if (log.wall_friction != 0.0) std::fprintf(f, "friction %a\n", log.wall_friction);
-  for (const auto& s : log.steps) {
-    std::fprintf(f, "s %" PRId64 " %d %d %a %a %u %u %a %a %a\n", s.step, s.catheter, s.reset ? 1 : 0,
-                 s.target_inserted_m, s.target_twist_rad, s.inputs, s.rig_seq, s.tip_W.x(), s.tip_W.y(), s.tip_W.z());
-  }
-  for (const auto& r : log.frames) {
-    std::fprintf(f, "f %" PRId64 " %a %" PRId64 " %d %d %d %a %a %a %a %a %a %d\n", r.frame, r.t_s, r.step,
-                 r.fluoro ? 1 : 0, r.inject ? 1 : 0, r.roadmap ? 1 : 0, r.carm.lao_rad, r.carm.cranial_rad,
-                 r.carm.field_m, r.carm.isocentre_m.x(), r.carm.isocentre_m.y(), r.carm.isocentre_m.z(),
-                 static_cast<int>(r.link));
-  }
-  std::fprintf(f, "trajectory %016" PRIx64 "\n", log.trajectory_hash);
-  if (std::fclose(f) != 0) throw std::runtime_error(path + ": write failed");
+  bool ok = put_header(f, log);
+  for (const auto& s : log.steps) ok = put_step(f, s) && ok;
+  for (const auto& r : log.frames) ok = put_frame(f, r) && ok;
+  ok = put_trajectory(f, log.trajectory_hash) && ok;
+  if (std::fclose(f) != 0 || !ok) throw std::runtime_error(path + ": write failed");
+}
+
+LogJournal::~LogJournal() {
+  if (f_) std::fclose(f_);  // an unfinished journal stays a truncated log
+}
+
+void LogJournal::open(const std::string& path, const SessionLog& head) {
+  if (f_) std::fclose(f_);
+  path_ = path;
+  failed_ = false;
+  f_ = std::fopen(path.c_str(), "w");
+  if (!f_) throw std::runtime_error(path + ": cannot write the session log");
+  failed_ = !put_header(f_, head);
+  flush();
+}
+
+void LogJournal::step(const StepRecord& s) {
+  if (f_) failed_ = !put_step(f_, s) || failed_;
+}
+
+void LogJournal::frame(const FrameRecord& r) {
+  if (f_) failed_ = !put_frame(f_, r) || failed_;
+}
+
+void LogJournal::flush() {
+  if (f_ && std::fflush(f_) != 0) failed_ = true;
+}
+
+void LogJournal::finish(std::uint64_t trajectory_hash) {
+  if (!f_) return;
+  failed_ = !put_trajectory(f_, trajectory_hash) || failed_;
+  const bool closed = std::fclose(f_) == 0;
+  f_ = nullptr;
+  if (!closed || failed_) throw std::runtime_error(path_ + ": write failed");
 }
 
 namespace {
@@ -68,8 +118,14 @@ struct Fields {
 
 }  // namespace
 
-SessionLog parse_log(const std::string& text, const std::string& origin) {
+SessionLog parse_log(const std::string& text_in, const std::string& origin, bool allow_truncated) {
   SessionLog log;
+  // a run that died may have left half a line at the end: a truncated log ends at its last
+  // whole line
+  const bool whole = text_in.empty() || text_in.back() == '\n';
+  const bool complete = text_in.find("\ntrajectory ") != std::string::npos;
+  const std::string text =
+      (!whole && !complete && allow_truncated) ? text_in.substr(0, text_in.rfind('\n') + 1) : text_in;
   std::istringstream in(text);
   std::string line;
   int n = 0;
@@ -139,16 +195,19 @@ SessionLog parse_log(const std::string& text, const std::string& origin) {
   }
   if (!magic) throw std::runtime_error(origin + ": empty session log");
   if (log.catheters.empty()) throw std::runtime_error(origin + ": no 'catheters' line");
-  if (!have_hash) throw std::runtime_error(origin + ": no 'trajectory' line (log truncated?)");
+  if (!have_hash) {
+    if (!allow_truncated) throw std::runtime_error(origin + ": no 'trajectory' line (log truncated?)");
+    log.truncated = true;
+  }
   return log;
 }
 
-SessionLog read_log(const std::string& path) {
+SessionLog read_log(const std::string& path, bool allow_truncated) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error(path + ": cannot read the session log");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parse_log(ss.str(), path);
+  return parse_log(ss.str(), path, allow_truncated);
 }
 
 }  // namespace cathlab::session

@@ -337,8 +337,10 @@ struct Tally {
   }
 };
 
+// journal: the live run's streamed log (closed here with the trajectory line); without one
+// (a replay writes no log) nothing is written
 void finish(SessionResult& res, const SessionConfig& cfg, const Tally& t, Sim& sim, const Viewer& v,
-            double duration_s, bool replay) {
+            double duration_s, bool replay, LogJournal* journal = nullptr) {
   Metrics& m = res.metrics;
   m.frames = static_cast<std::int64_t>(res.log.frames.size());
   m.steps = static_cast<std::int64_t>(res.log.steps.size());
@@ -369,9 +371,9 @@ void finish(SessionResult& res, const SessionConfig& cfg, const Tally& t, Sim& s
     const std::filesystem::path dir(cfg.out_dir);
     res.summary_path = (dir / "summary.json").string();
     std::ofstream(res.summary_path) << summary_json(cfg, m, replay) << "\n";
-    if (!replay) {
+    if (!replay && journal != nullptr && journal->is_open()) {
       res.log_path = (dir / "session.log").string();
-      write_log(res.log_path, res.log);
+      journal->finish(res.log.trajectory_hash);
     }
   }
 }
@@ -444,6 +446,21 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   res.log.height = cfg.height;
   res.log.frame_hz = cfg.frame_hz;
   res.log.wall_friction = cfg.nav.wall_friction;
+  // the log is streamed as the run goes (a run that dies keeps all but its last second):
+  // the physics thread hands its step records over, the frame loop writes them and its frames
+  LogJournal journal;
+  if (!cfg.out_dir.empty()) journal.open((std::filesystem::path(cfg.out_dir) / "session.log").string(), res.log);
+  std::mutex journal_mutex;
+  std::vector<StepRecord> journal_pending, journal_batch;
+  auto journal_steps = [&] {
+    {
+      std::lock_guard<std::mutex> lk(journal_mutex);
+      journal_batch.swap(journal_pending);
+    }
+    for (const StepRecord& s : journal_batch) journal.step(s);
+    journal_batch.clear();
+  };
+  const std::int64_t flush_every = std::max<std::int64_t>(1, std::llround(cfg.frame_hz));
 
   // snapshot slots sized once: the pose never has more nodes than the rod
   Latest<Snapshot> latest;
@@ -545,6 +562,10 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
         reached = rep.reached;
         tally.step(rep);
         res.log.steps.push_back(r);
+        if (journal.is_open()) {
+          std::lock_guard<std::mutex> lk(journal_mutex);
+          journal_pending.push_back(r);
+        }
         last_ins = r.target_inserted_m;
         last_tw = r.target_twist_rad;
         pending_reset = false;
@@ -616,6 +637,11 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
       last_arrival = snap.rig_arrival_ns;
     }
     res.log.frames.push_back(fr);
+    if (journal.is_open()) {
+      journal_steps();  // every step up to the one this frame showed is handed over by now
+      journal.frame(fr);
+      if ((k + 1) % flush_every == 0) journal.flush();
+    }
     if (cfg.after_frame) cfg.after_frame(fr);
   }
   const double duration_s = ms_since(t0) * 1e-3;
@@ -628,7 +654,8 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   tally.rig_samples = rig_samples;
   res.metrics.have_link = true;
   res.metrics.link = link.stats();
-  finish(res, cfg, tally, sim, viewer, duration_s, false);
+  if (journal.is_open()) journal_steps();  // the steps after the last frame
+  finish(res, cfg, tally, sim, viewer, duration_s, false, &journal);
   return res;
 }
 
@@ -674,7 +701,8 @@ SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg_in) {
   while (next < log.steps.size()) run_step();
   viewer.flush();
   finish(res, cfg, tally, sim, viewer, ms_since(t0) * 1e-3, true);
-  if (res.log.trajectory_hash != log.trajectory_hash) res.replay_matched = false;
+  // a truncated log (the run died) has no hash to compare: its steps' tips are the check
+  if (!log.truncated && res.log.trajectory_hash != log.trajectory_hash) res.replay_matched = false;
   return res;
 }
 

@@ -8,6 +8,13 @@
 //   f <frame> <t_s> <step> <fluoro> <inject> <roadmap> <lao> <cranial> <field> <iso x y z> <link>
 //   trajectory <fnv1a hex>
 //
+// A live run streams the log as it goes (LogJournal: "s" and "f" lines interleaved, every
+// "f" after the "s" line of its step, flushed about once a second), and the trajectory line
+// comes last. A run that dies (power, kill -9, a crash) leaves a log without it: parse_log
+// reads such a truncated log up to its last whole line and marks it `truncated`, so the
+// session up to ~1 s before its end is still there and still replays (step by step; the hash
+// is not known).
+//
 // Doubles are C99 hex floats (%a), so a value read back is the value written, bit for bit.
 // An "s" line is one call of Engine::set_target (after a catheter change / reset when those
 // columns say so); an "f" line is one rendered frame and the step whose result it showed. The
@@ -16,6 +23,7 @@
 #pragma once
 
 #include <cstdint>
+#include <cstdio>
 #include <string>
 #include <vector>
 
@@ -56,11 +64,38 @@ struct SessionLog {
   std::vector<StepRecord> steps;
   std::vector<FrameRecord> frames;
   std::uint64_t trajectory_hash = 0;
+  bool truncated = false;  // read from a log without its trajectory line (the run died)
 };
 
 void write_log(const std::string& path, const SessionLog& log);   // throws std::runtime_error
-SessionLog read_log(const std::string& path);                      // throws naming line and field
-SessionLog parse_log(const std::string& text, const std::string& origin = "log");
+// throw naming line and field. A log without the trajectory line is read up to its last whole
+// line (`truncated`) when allow_truncated, else it is an error.
+SessionLog read_log(const std::string& path, bool allow_truncated = false);
+SessionLog parse_log(const std::string& text, const std::string& origin = "log", bool allow_truncated = false);
+
+// the log written while the run goes: header at open, records appended in order, flush() to
+// the disk (the caller's cadence), finish() writes the trajectory line and closes. Not thread
+// safe: one writer (the session's frame loop).
+class LogJournal {
+ public:
+  LogJournal() = default;
+  ~LogJournal();
+  LogJournal(const LogJournal&) = delete;
+  LogJournal& operator=(const LogJournal&) = delete;
+  // writes the header of `head` (scene, catheters, image, friction); throws std::runtime_error
+  void open(const std::string& path, const SessionLog& head);
+  bool is_open() const { return f_ != nullptr; }
+  void step(const StepRecord& s);
+  void frame(const FrameRecord& r);
+  void flush();
+  // the trajectory line; the file is complete. Throws if a write failed on the way.
+  void finish(std::uint64_t trajectory_hash);
+
+ private:
+  std::FILE* f_ = nullptr;
+  std::string path_;
+  bool failed_ = false;
+};
 
 // FNV-1a over the exact bits of a span of doubles, chained
 std::uint64_t fnv1a(std::uint64_t h, const double* v, std::size_t n);
