@@ -63,6 +63,13 @@ std::vector<Case> cases() {
   v.push_back({"arch_angled", arch, testing::arch_angled(0.5), as, 0.03, 0.25, 0.10});
   v.push_back({"arch_straight", arch, testing::straight_catheter(0.5), as, 0.03, 0.25, 0.10});
   v.push_back({"arch_stiff_straight", arch, stiff_straight(0.5), as, 0.03, 0.25, 0.10});
+  // wall friction (lagged, translation and rotation): the same properties with the tip held
+  Settings yf = testing::ytube_settings();
+  yf.wall_friction = 0.3;
+  v.push_back({"ytube_pigtail_friction", yt, testing::ytube_pigtail(), yf, 0.04, 0.09, 0.08});
+  Settings af = as;
+  af.wall_friction = 0.2;
+  v.push_back({"arch_angled_friction", arch, testing::arch_angled(0.5), af, 0.03, 0.25, 0.05});
   return v;
 }
 
@@ -205,7 +212,7 @@ TEST_P(NavProperty, SameSeedSameTrajectory) {
   EXPECT_NE(a, other);
 }
 
-INSTANTIATE_TEST_SUITE_P(Cases, NavProperty, ::testing::Range(0, 5), [](const auto& param_info) {
+INSTANTIATE_TEST_SUITE_P(Cases, NavProperty, ::testing::Range(0, static_cast<int>(cases().size())), [](const auto& param_info) {
   return cases()[static_cast<std::size_t>(param_info.param)].name;
 });
 
