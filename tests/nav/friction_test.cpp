@@ -112,6 +112,41 @@ TEST(Friction, TwistingTorqueIsMuTimesTheNormalLoadAtTheWallRadius) {
   }
 }
 
+TEST(Friction, AZonesCoefficientActsWhereThatZoneTouches) {
+  // the head touches, the shaft does not: friction on the shaft's zone alone costs nothing, on
+  // the head's zone alone the same as everywhere
+  auto zoned = [](double head_mu, double shaft_mu) {
+    CatheterDef c = stick_head(0.3);
+    MaterialZone head = c.zones[0];
+    head.name = "head";
+    head.length_m = 0.05;  // the 8 + 7.9 mm head and 34 mm of shaft behind it
+    head.wall_friction = head_mu;
+    c.zones[0].wall_friction = shaft_mu;
+    c.zones.insert(c.zones.begin(), head);
+    return c;
+  };
+  auto push_force = [](const CatheterDef& c, double settings_mu) {
+    Engine e(testing::scene(vessel::straight_tube_scene(0.25, 0.004)), c, friction_settings(settings_mu));
+    e.reset(0.06, 0.0);
+    double f = 0.0, n = 0.0;
+    for (int k = 0; k < 40; ++k) {
+      const StepReport& r = e.step(1e-3, 0.0);
+      if (k >= 30) {
+        f += r.insertion_force_n / 10.0;
+        n += r.total_wall_force_n / 10.0;
+      }
+    }
+    return std::pair{f, n};
+  };
+  const auto [f_all, n_all] = push_force(stick_head(0.3), 0.3);
+  const auto [f_head, n_head] = push_force(zoned(0.3, 0.0), 0.0);
+  const auto [f_shaft, n_shaft] = push_force(zoned(0.0, 0.3), 0.0);
+  const auto [f_default, n_default] = push_force(zoned(-1.0, 0.0), 0.3);  // head unset: the settings' 0.3
+  EXPECT_NEAR(f_head, f_all, 0.01 * f_all) << n_head << " " << n_all;
+  EXPECT_NEAR(f_default, f_all, 0.01 * f_all) << n_default;
+  EXPECT_LT(std::abs(f_shaft), 0.01 * f_all) << f_shaft;
+}
+
 TEST(Friction, FrictionlessIsThePaperEngineBitForBit) {
   // mu = 0 adds nothing anywhere: the same trajectory to the last bit as before friction existed
   // (the default settings), pushing through contact

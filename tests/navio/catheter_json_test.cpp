@@ -73,6 +73,17 @@ void expect_error(const std::string& text, const std::string& needle) {
   }
 }
 
+TEST(CatheterLibrary, ZoneFrictionIsReadAndUnsetMeansTheSettings) {
+  const nav::CatheterDef c = parse_catheter_json(
+      R"({"name": "coated", "length_mm": 1000, "zones": [
+          {"name": "coated tip", "length_mm": 300, "french": 5, "youngs_modulus_mpa": 200, "wall_friction": 0.03},
+          {"name": "shaft", "french": 5, "youngs_modulus_mpa": 500}]})",
+      "coated.json");
+  ASSERT_EQ(c.zones.size(), 2u);
+  EXPECT_DOUBLE_EQ(c.zones[0].wall_friction, 0.03);
+  EXPECT_LT(c.zones[1].wall_friction, 0.0);
+}
+
 TEST(CatheterLibrary, BadFilesNameTheField) {
   expect_error(R"({"name": "x", "length_mm": 100, "zones": [{"french": 5, "youngs_modulus_mpa": 500}], "lenght": 3})",
                "lenght: unknown key");
@@ -86,6 +97,10 @@ TEST(CatheterLibrary, BadFilesNameTheField) {
                "inner_diameter");
   expect_error(R"({"name": "x", "length_mm": 10, "zones": [{"french": 5, "youngs_modulus_mpa": 500}],
     "head": [{"type": "straight", "length_mm": 20}]})", "head is longer");
+  expect_error(R"({"name": "x", "length_mm": 100, "zones": [{"french": 5, "youngs_modulus_mpa": 500, "wall_friction": -0.1}]})",
+               "zones[0].wall_friction: must be in [0, 2]");
+  expect_error(R"({"name": "x", "length_mm": 100, "zones": [{"french": 5, "youngs_modulus_mpa": 500, "wall_friction": "wet"}]})",
+               "zones[0].wall_friction");
   expect_error("{\"name\": \"x\",\n \"length_mm\": }", "JSON syntax");
   EXPECT_THROW(load_catheter("no_such_catheter"), nav::Error);
 }

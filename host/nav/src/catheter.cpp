@@ -44,6 +44,8 @@ std::string validate_catheter(const CatheterDef& def) {
     if (!(s.youngs_modulus > 0.0) || !std::isfinite(s.youngs_modulus)) return f + "youngs_modulus must be > 0";
     if (!(s.shear_modulus > 0.0) || !std::isfinite(s.shear_modulus)) return f + "shear_modulus must be > 0";
     if (!(s.density >= 0.0) || !std::isfinite(s.density)) return f + "density must be >= 0";
+    if (!(z.wall_friction < 0.0 || z.wall_friction <= 2.0) || !std::isfinite(z.wall_friction))
+      return f + "wall_friction must be 0..2 (or unset)";
   }
   if (acc > def.length_m + 1e-12) return at + ": zones are longer than the catheter";
   return {};
@@ -77,14 +79,16 @@ CurvePose reference_point(const CatheterDef& def, double u) {
   return {p, t};
 }
 
-const rod::Section& section_at(const CatheterDef& def, double u) {
+const MaterialZone& zone_at(const CatheterDef& def, double u) {
   double from_tip = def.length_m - u, acc = 0.0;
   for (size_t i = 0; i + 1 < def.zones.size(); ++i) {
     acc += def.zones[i].length_m;
-    if (from_tip < acc) return def.zones[i].section;
+    if (from_tip < acc) return def.zones[i];
   }
-  return def.zones.back().section;
+  return def.zones.back();
 }
+
+const rod::Section& section_at(const CatheterDef& def, double u) { return zone_at(def, u).section; }
 
 CatheterDef straight_5f(const std::string& name, double length_m) {
   CatheterDef c;

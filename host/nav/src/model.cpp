@@ -114,6 +114,11 @@ std::shared_ptr<const Model> make_model(std::shared_ptr<const vessel::Scene> sce
   std::vector<rod::Section> sec(nn - 1);
   for (int i = 0; i < nn; ++i) ref[i] = frame * reference_point(catheter, m->u_node[i]).p;
   for (int e = 0; e < nn - 1; ++e) sec[e] = section_at(catheter, 0.5 * (m->u_node[e] + m->u_node[e + 1]));
+  m->elem_friction.resize(nn - 1);
+  for (int e = 0; e < nn - 1; ++e) {
+    const double z = zone_at(catheter, 0.5 * (m->u_node[e] + m->u_node[e + 1])).wall_friction;
+    m->elem_friction[e] = z >= 0.0 ? z : settings.wall_friction;
+  }
   if (const std::string e = rod::build_model(m->rod, ref, sec, settings.variant, y); !e.empty())
     throw Error("catheter '" + catheter.name + "': " + e);
   // M_i straight: element e's material frame M_e R_e equal to the shaft frame R_0

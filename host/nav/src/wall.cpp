@@ -12,7 +12,8 @@ WallPotential::WallPotential(const Model& m) : m_(m) {
   slots_.resize(4 * static_cast<size_t>(m.nnode()));
   anchors_.resize(slots_.size());
   m_nnode_ = m.nnode();
-  mu_ = m.settings.wall_friction;
+  mu_ = 0.0;
+  for (double mu : m.elem_friction) mu_ = std::max(mu_, mu);
   eps_ = m.settings.friction_slip_m;
 }
 
@@ -36,7 +37,7 @@ void WallPotential::add_friction(std::size_t k, const rod::Vec3& p, const rod::V
   // u = J_p (p - p0) + J_s (spin - spin0), J_p = P, J_s = -r [n]x (already tangential)
   const rod::Mat3 Js = -a.radius * rod::hat(a.n);
   const rod::Vec3 u = P * (p - a.p0) + Js * (spin - a.spin0);
-  const double s = u.norm(), c = mu_ * a.lam;
+  const double s = u.norm(), c = a.mu * a.lam;
   rod::Vec3 gu;
   rod::Mat3 hu;
   if (s < eps_) {
@@ -66,7 +67,8 @@ int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& r
   const int hi = rod.nnode() - 1;
   int anchored = 0;
   for (int e = d.first; e < hi; ++e) {
-    const double r = rod.elem[e].radius;
+    const double r = rod.elem[e].radius, mu = m_.elem_friction[e];
+    if (!(mu > 0.0)) continue;
     for (int g = 0; g < ng; ++g) {
       const rod::Vec3 p = (1.0 - xs[g]) * d.pos[e] + xs[g] * d.pos[e + 1];
       const std::size_t k = static_cast<std::size_t>(e * ng + g) % slots_.size();
@@ -77,7 +79,7 @@ int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& r
       const double lam = w.gradient.norm();
       if (!(lam > 0.0) || !std::isfinite(lam)) continue;
       const rod::Vec3 spin = (1.0 - xs[g]) * d.spin[e] + xs[g] * d.spin[e + 1];
-      anchors_[k] = Anchor{p, spin, w.gradient / lam, r, lam};
+      anchors_[k] = Anchor{p, spin, w.gradient / lam, r, lam, mu};
       ++anchored;
     }
   }

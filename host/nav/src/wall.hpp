@@ -78,8 +78,8 @@ class WallPotential final : public rod::ExternalPotential {
   // friction: the anchors of a substep from the state it starts at (d, rod: the active rod);
   // a no-op (anchors off) when mu = 0. Returns the number of anchored samples.
   int anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const;
-  // the friction's share of the last sample()s is in their value; for tests: mu and eps
-  double friction_mu() const { return mu_; }
+  // some element has friction (Model::elem_friction > 0)
+  bool has_friction() const { return mu_ > 0.0; }
   void set_alpha(double alpha) { opt_.alpha = alpha; }
   double alpha() const { return opt_.alpha; }
   mutable long long queries = 0;  // tree queries made
@@ -126,6 +126,7 @@ class WallPotential final : public rod::ExternalPotential {
     rod::Vec3 n = rod::Vec3::UnitX();
     double radius = 0.0;  // [m] catheter radius at the sample
     double lam = 0.0;     // [N/m] normal load density at the anchor; 0: no friction here
+    double mu = 0.0;      // the element's coefficient (Model::elem_friction)
   };
   // adds the lagged friction of slot k at (p, spin) to out (nothing when the anchor is off)
   void add_friction(std::size_t k, const rod::Vec3& p, const rod::Vec3& spin, rod::PotentialSample& out) const;
@@ -133,7 +134,7 @@ class WallPotential final : public rod::ExternalPotential {
   std::size_t wall_sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const;
   mutable std::vector<Slot> slots_;  // (4 * nnode)
   mutable std::vector<Anchor> anchors_;  // (4 * nnode), the slots' indices
-  double mu_ = 0.0, eps_ = 1.0;
+  double mu_ = 0.0, eps_ = 1.0;  // mu_: the largest element coefficient
   mutable int anchored_ = 0;  // anchors with lam > 0
   int m_nnode_ = 0;
   mutable int cursor_ = 0, per_pass_ = 1, gauss_ = 1, base_ = 0;

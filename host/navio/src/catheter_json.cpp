@@ -113,7 +113,7 @@ nav::CatheterDef parse_catheter_json(std::string_view text, const std::string& s
     const std::string at = "zones[" + std::to_string(i) + "]";
     r.keys(z, at,
            {"name", "length_mm", "outer_diameter_mm", "french", "inner_diameter_mm", "youngs_modulus_mpa", "poisson",
-            "density_kg_m3", "note"});
+            "density_kg_m3", "wall_friction", "note"});
     nav::MaterialZone mz;
     mz.name = z.contains("name") && z["name"].is_string() ? z["name"].get<std::string>() : "zone" + std::to_string(i);
     const bool last = (i + 1 == j["zones"].size());
@@ -128,6 +128,10 @@ nav::CatheterDef parse_catheter_json(std::string_view text, const std::string& s
     if (!(nu > -1.0 && nu < 0.5)) r.fail(at + ".poisson", "must be in (-1, 0.5)");
     mz.section.shear_modulus = mz.section.youngs_modulus / (2.0 * (1.0 + nu));
     mz.section.density = r.num(z, at, "density_kg_m3", false, 1100.0);
+    if (z.contains("wall_friction")) {
+      mz.wall_friction = r.num(z, at, "wall_friction", true);
+      if (!(mz.wall_friction >= 0.0 && mz.wall_friction <= 2.0)) r.fail(at + ".wall_friction", "must be in [0, 2]");
+    }
     c.zones.push_back(mz);
   }
   if (const std::string e = nav::validate_catheter(c); !e.empty()) throw nav::Error(source + ": " + e);

@@ -29,6 +29,8 @@ struct MaterialZone {
   std::string name;
   double length_m = 0.0;  // [m] along the catheter; 0 on the last zone: the rest
   rod::Section section;
+  double wall_friction = -1.0;  // [-] this zone's catheter-wall Coulomb coefficient (its surface:
+                                // a hydrophilic coat, bare polymer); < 0: Settings::wall_friction
 };
 
 struct CatheterDef {
@@ -51,8 +53,9 @@ struct CurvePose {
 };
 CurvePose reference_point(const CatheterDef& def, double u_m);
 
-// the section at material coordinate u
+// the section at material coordinate u, and its zone
 const rod::Section& section_at(const CatheterDef& def, double u_m);
+const MaterialZone& zone_at(const CatheterDef& def, double u_m);
 
 // a straight (no preformed head) catheter of one 5 F polymer section: OD 5/3 mm (REFERENCES 1.1,
 // Fr/3), ID 0.965 mm (0.038"), E = 500 MPa (1.3), G = E / 2.8 (nu = 0.4); the benchmarks' rod

@@ -129,6 +129,8 @@ struct Model {
   // (nelem) element e is unstrained when fed in straight (its reference frame equals the next
   // one's: not part of a preformed bend); only then is a fed-in element stress free
   std::vector<unsigned char> feeds_unstrained;
+  // (nelem) the catheter-wall friction coefficient of element e: its zone's, else the settings'
+  std::vector<double> elem_friction;
   rod::Vec3 access_p = rod::Vec3::Zero();  // sheath tip [m]
   rod::Vec3 access_dir = rod::Vec3::UnitZ();
   double sheath_radius_m = 0.0;    // [m] sheath lumen radius
