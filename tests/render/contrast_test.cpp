@@ -29,6 +29,38 @@ TEST(Contrast, InjectionInTrunkFillsOnlyDownstreamOfTheTip) {
   }
 }
 
+TEST(Contrast, FastBolusRefluxesUpstreamAndFillsBranchesThere) {
+  // the flush-catheter rates of REFERENCES 5.2 (reflux 1.5 cm at 10 mL/s, 7 cm at 20 mL/s):
+  // tip in the trunk at z = -0.03, side branch at -0.04, vein draining in at -0.05
+  const Anatomy a = testing::y_tree();
+  ContrastParams p;
+  EXPECT_EQ(reflux_length_m(p, 7.2e-6), 0.0);  // a selective run: downstream only (test above)
+  EXPECT_NEAR(reflux_length_m(p, 10e-6), 0.015, 1e-12);
+  EXPECT_NEAR(reflux_length_m(p, 20e-6), 0.07, 1e-12);
+  p.injection_rate_m3_s = 10e-6;  // 1.5 cm: to z = -0.045, past the side branch, short of the vein
+  ContrastTransport ct(a, p);
+  ASSERT_TRUE(ct.start_injection(0.0, {0.0, 0.0, -0.03}));
+  ct.update(1.0);
+  const auto& trunk = a.vessels[0];
+  for (int i = 0; i < static_cast<int>(trunk.centreline_m.size()); ++i) {
+    const double z = trunk.centreline_m[i].z();
+    if (std::abs(z + 0.045) < 1e-6) continue;  // the sample at the reflux's end: either is right
+    if (z > -0.045) EXPECT_GT(ct.concentration(0, i), 0.0) << "trunk within the reflux, z " << z;
+    else EXPECT_EQ(ct.concentration(0, i), 0.0) << "trunk below the reflux, z " << z;
+  }
+  for (int i = 0; i < 9; ++i) EXPECT_GT(ct.concentration(3, i), 0.0) << "side branch " << i;
+  for (int i = 0; i < 9; ++i) EXPECT_EQ(ct.concentration(4, i), 0.0) << "vein " << i;
+  // the refluxed side branch fills later than the first sample downstream of the tip
+  EXPECT_GT(ct.transit_time(3, 8), ct.transit_time(0, 7));
+  // 20 mL/s: 7 cm, the whole trunk below the tip and into the vein against its flow
+  p.injection_rate_m3_s = 20e-6;
+  ContrastTransport fast(a, p);
+  ASSERT_TRUE(fast.start_injection(0.0, {0.0, 0.0, -0.03}));
+  fast.update(1.0);
+  for (int i = 0; i < static_cast<int>(trunk.centreline_m.size()); ++i) EXPECT_GT(fast.concentration(0, i), 0.0) << i;
+  EXPECT_GT(fast.concentration(4, 0), 0.0);  // the vein's junction end
+}
+
 TEST(Contrast, SideBranchInjectionStaysInTheSideBranch) {
   const Anatomy a = testing::y_tree();
   ContrastTransport ct(a, ContrastParams{});

@@ -23,6 +23,18 @@ void validate(const ContrastParams& p) {
   if (!(p.washout_time_constant_s > 0.0) || !std::isfinite(p.washout_time_constant_s)) bad("washout_time_constant_s");
   if (!(p.max_mix_fraction > 0.0) || !(p.max_mix_fraction <= 1.0)) bad("max_mix_fraction");
   if (!(p.mean_to_peak_flow > 0.0) || !std::isfinite(p.mean_to_peak_flow)) bad("mean_to_peak_flow");
+  auto nonneg = [](double v, const char* f) {
+    if (!(v >= 0.0) || !std::isfinite(v)) throw std::invalid_argument(std::string("contrast.") + f + ": must be >= 0 and finite");
+  };
+  nonneg(p.reflux_onset_m3_s, "reflux_onset_m3_s");
+  nonneg(p.reflux_at_onset_m, "reflux_at_onset_m");
+  nonneg(p.reflux_slope_m_per_m3_s, "reflux_slope_m_per_m3_s");
+  nonneg(p.max_reflux_m, "max_reflux_m");
+}
+
+double reflux_length_m(const ContrastParams& p, double q) {
+  if (!(q >= p.reflux_onset_m3_s)) return 0.0;
+  return std::min(p.max_reflux_m, p.reflux_at_onset_m + p.reflux_slope_m_per_m3_s * (q - p.reflux_onset_m3_s));
 }
 
 ContrastTransport::ContrastTransport(const Anatomy& anatomy, const ContrastParams& params)
@@ -41,9 +53,10 @@ ContrastTransport::ContrastTransport(const Anatomy& anatomy, const ContrastParam
     const Vessel& vs = anatomy.vessels[v];
     const int n = static_cast<int>(vs.centreline_m.size());
     for (int i = 0; i + 1 < n; ++i) {
-      const double dt = (vs.centreline_m[i + 1] - vs.centreline_m[i]).norm() / vs.blood_velocity_m_s;
-      if (vs.flow_toward_end) edges_[offset_[v] + i].push_back({offset_[v] + i + 1, dt});
-      else edges_[offset_[v] + i + 1].push_back({offset_[v] + i, dt});
+      const double len = (vs.centreline_m[i + 1] - vs.centreline_m[i]).norm();
+      const double dt = len / vs.blood_velocity_m_s;
+      if (vs.flow_toward_end) edges_[offset_[v] + i].push_back({offset_[v] + i + 1, dt, len});
+      else edges_[offset_[v] + i + 1].push_back({offset_[v] + i, dt, len});
     }
     if (vs.parent < 0) continue;
     // junction: the branch end nearer to the parent's centreline, joined to its nearest sample
@@ -66,11 +79,15 @@ ContrastTransport::ContrastTransport(const Anatomy& anatomy, const ContrastParam
     const bool at_start = d_first <= d_last;
     const int own = offset_[v] + (at_start ? 0 : n - 1);
     const int par = offset_[vs.parent] + (at_start ? k_first : k_last);
-    const double dt = (at_start ? d_first : d_last) / vs.blood_velocity_m_s;
+    const double len = at_start ? d_first : d_last;
+    const double dt = len / vs.blood_velocity_m_s;
     // flow leaves the parent into the branch if the branch runs away from the junction
-    if (vs.flow_toward_end == at_start) edges_[par].push_back({own, dt});
-    else edges_[own].push_back({par, dt});
+    if (vs.flow_toward_end == at_start) edges_[par].push_back({own, dt, len});
+    else edges_[own].push_back({par, dt, len});
   }
+  upstream_.resize(total);
+  for (int from = 0; from < total; ++from)
+    for (const Edge& e : edges_[from]) upstream_[e.to].push_back({from, e.dt_s, e.len_m});
 }
 
 bool ContrastTransport::start_injection(double t, const Eigen::Vector3d& tip) {
@@ -88,6 +105,41 @@ bool ContrastTransport::start_injection(double t, const Eigen::Vector3d& tip) {
   std::priority_queue<Item, std::vector<Item>, std::greater<>> open;
   p.tau_s[first] = t_first;
   open.push({t_first, first});
+  // reflux: the samples within L upstream of the tip (against the flow edges), reached at the
+  // blood's speed, seed the downstream search too, so branches leaving there fill
+  if (const double reach = reflux_length_m(params_, params_.injection_rate_m3_s); reach > 0.0) {
+    const int up = offset_[loc.vessel] + loc.segment + (vs.flow_toward_end ? 0 : 1);
+    const double d_up = (vs.flow_toward_end ? loc.fraction : 1.0 - loc.fraction) * seg_len;
+    const double t_up = d_up / vs.blood_velocity_m_s;
+    // (distance, node) best-first against the flow; reflux_tau_ holds each node's arrival time
+    std::vector<double>& dist = reflux_dist_;
+    dist.assign(conc_.size(), kInf);
+    std::priority_queue<std::pair<double, int>, std::vector<std::pair<double, int>>, std::greater<>> back;
+    if (d_up <= reach) {
+      dist[up] = d_up;
+      back.push({d_up, up});
+      if (t_up < p.tau_s[up]) {
+        p.tau_s[up] = t_up;
+        open.push({t_up, up});
+      }
+    }
+    while (!back.empty()) {
+      const auto [dd, node] = back.top();
+      back.pop();
+      if (dd > dist[node]) continue;
+      const double tn = p.tau_s[node];
+      for (const Edge& e : upstream_[node]) {
+        const double nd = dd + e.len_m;
+        if (nd > reach || !(nd < dist[e.to])) continue;
+        dist[e.to] = nd;
+        back.push({nd, e.to});
+        if (tn + e.dt_s < p.tau_s[e.to]) {
+          p.tau_s[e.to] = tn + e.dt_s;
+          open.push({tn + e.dt_s, e.to});
+        }
+      }
+    }
+  }
   while (!open.empty()) {
     const auto [tt, node] = open.top();
     open.pop();

@@ -38,7 +38,19 @@ struct ContrastParams {
   // mean volume flow / (peak velocity x lumen area): 0.28 from §5.1, CCA volume flow 415 mL/min
   // (PMID 9356614) over PSV 0.63 m/s (Charles Univ. rows) in a 3.5 mm radius lumen (D)
   double mean_to_peak_flow = 0.28;
+  // reflux: a fast bolus also runs upstream of the tip, by L = reflux_at_onset + slope (Q - onset)
+  // for Q >= onset (capped at max_reflux), and from there down every branch it passes. Bench
+  // test of 4-5 F flush catheters, 10 / 15 / 20 mL/s: upstream reflux 1.5-7 cm (REFERENCES 5.2,
+  // Froelich et al. 1992); the line through both ends of that range. Below 10 mL/s (selective
+  // runs) no reflux: the row has no data there
+  double reflux_onset_m3_s = 10e-6;
+  double reflux_at_onset_m = 0.015;
+  double reflux_slope_m_per_m3_s = 5.5e3;  // (0.07 - 0.015) m / (10 mL/s)
+  double max_reflux_m = 0.1;
 };
+
+// upstream reflux length [m] of a bolus at rate q (ContrastParams: 0 below the onset)
+double reflux_length_m(const ContrastParams& p, double q_m3_s);
 
 void validate(const ContrastParams& p);
 
@@ -72,6 +84,7 @@ class ContrastTransport {
   struct Edge {
     int to;
     double dt_s;
+    double len_m;
   };
   struct Pulse {
     std::vector<double> tau_s;  // transit time per sample (infinity: unreachable)
@@ -84,6 +97,8 @@ class ContrastTransport {
   ContrastParams params_;
   std::vector<int> offset_;               // first graph node of each vessel
   std::vector<std::vector<Edge>> edges_;  // out-edges per node
+  std::vector<std::vector<Edge>> upstream_;  // the same edges reversed (reflux)
+  std::vector<double> reflux_dist_;          // scratch: distance against the flow from the tip
   std::vector<Pulse> pulses_;
   std::vector<double> conc_;
   double max_conc_ = 0.0;
