@@ -7,6 +7,16 @@ if(TARGET cathlab)
            --script ${PROJECT_SOURCE_DIR}/docs/examples/moves/ytube_paper.txt --head-element-mm 1
            --shaft-element-mm 2 --head-region-mm 60 --json)
   set_tests_properties(nav_sim_cli PROPERTIES LABELS nav PASS_REGULAR_EXPRESSION "\"failed_steps\": 0")
+  # the designer's table: two catheters on two scenes, every pair runs, and a row per pair
+  add_test(NAME nav_compare_cli COMMAND cathlab compare --catheters pigtail_ytube,straight
+           --scenes builtin:y_tube,builtin:straight_tube --script ${PROJECT_SOURCE_DIR}/docs/examples/moves/ytube_paper.txt
+           --json)
+  set_tests_properties(nav_compare_cli PROPERTIES LABELS nav
+                       PASS_REGULAR_EXPRESSION "\"catheter\": \"straight\", \"scene\": \"builtin:straight_tube\", \"error\": null.*\"failed_pairs\": 0")
+  # an unknown catheter is an error naming it, exit 2
+  add_test(NAME nav_compare_cli_bad COMMAND cathlab compare --catheters no_such --scenes builtin:y_tube
+           --script ${PROJECT_SOURCE_DIR}/docs/examples/moves/ytube_paper.txt)
+  set_tests_properties(nav_compare_cli_bad PROPERTIES LABELS nav PASS_REGULAR_EXPRESSION "no_such")
 endif()
 # the speed paths (rigid move of a free catheter, per-call budget, predictor placement, the
 # wall's material-slot shortcuts: wall_test reaches host/nav/src through the private path)

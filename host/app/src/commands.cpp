@@ -13,6 +13,7 @@ int rod_main(int argc, char** argv);
 int sim_main(int argc, char** argv);
 int bench_nav_main(int argc, char** argv);
 int soak_main(int argc, char** argv);
+int compare_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
@@ -25,6 +26,7 @@ const Command* commands() {
       {"sim", "run a move script on a catheter in a scene, report every step", sim_main},
       {"bench-nav", "navigation stability map and speed/accuracy sweep (CSV + PNG)", bench_nav_main},
       {"soak", "the host path against the simulated rig for a long time, with faults; unplug/replug cycles", soak_main},
+      {"compare", "one move script for every catheter on every scene: a table for device designers", compare_main},
       {nullptr, nullptr, nullptr},
   };
   return table;
