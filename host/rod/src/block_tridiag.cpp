@@ -17,8 +17,8 @@ void BlockTridiag::resize(int n) {
   linv.assign(n, Vec6::Zero());
   rot_extra.assign(n, Mat3::Zero());
   lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
-  // (steps * 114 + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8
-  part_store.assign(114 * static_cast<std::size_t>(n) + 114 * 8 + 36 * 8, 0.0);
+  // (steps * kTriStep + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8
+  part_store.assign(soa::kTriStep * static_cast<std::size_t>(n) + soa::kTriStep * 8 + 36 * 8, 0.0);
   part_lanes = 0;
 }
 
@@ -152,7 +152,7 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   if (const int kern = detail::active_packed_kernel(); kern >= 2) {
     const TriFns fns = tri_fns(kern);
     const int nb = hi - lo + 1, nl = fns.lanes;
-    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= 114L * size() + 114 * 8 + 36 * 8) {
+    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= long{soa::kTriStep} * size() + soa::kTriStep * 8 + 36 * 8) {
       const int interior = nb - (nl - 1), base = interior / nl, extra = interior % nl;
       part_steps = base + (extra > 0 ? 1 : 0);
       for (int j = 0, at = lo; j < nl; ++j) {

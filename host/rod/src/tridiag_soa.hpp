@@ -7,12 +7,15 @@
 // t = pad_j + (block - first[j]) with pad_j = steps - len[j] identity blocks before it (so all
 // lanes run in lock step and end together). Its left separator first[j] - 1 (j > 0) takes the
 // spike: the coupling C_t of the separator to the current block, C_{t+1} = -H_t W_{t+1}^T,
-// H_t = C_t L_t^{-T} D_t^{-1}, and the Schur sum H_t (C_t L_t^{-T})^T; its right separator
+// H_t = V_t D_t^{-1} with V_t = C_t L_t^{-T} (kept), and the Schur sum H_t V_t^T; its right separator
 // first[j] + len[j] (j < lanes - 1) couples to the last block only. Used with the AVX2 and
 // AVX-512 files (4 / 8 lanes); the SSE2 kernel keeps the twisted chain (BlockTridiag::factor).
 #pragma once
 
 namespace cathlab::rod::soa {
+
+// packs of factor per lane-step: L (15, strict lower), 1/D (6), G (36), V (36)
+constexpr int kTriStep = 93;
 
 struct TriViews {
   const double* diag = nullptr;  // block i at diag + i * blk_stride, 6x6 column-major
@@ -21,7 +24,7 @@ struct TriViews {
   double shift_pos = 0.0, shift_rot = 0.0;
   int lanes = 0, steps = 0;
   int first[8] = {}, len[8] = {};
-  double* store = nullptr;  // factor storage: (steps * 114 + 36) * lanes doubles
+  double* store = nullptr;  // factor storage: (steps * kTriStep + 36) * lanes doubles
 };
 
 // per lane, 6x6 column-major: what the separators receive

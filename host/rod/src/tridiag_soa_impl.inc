@@ -1,6 +1,19 @@
 // tridiag_soa_impl — the segments of the partitioned block LDL^T in SIMD lanes (tridiag_soa.hpp).
 // Included by element_soa_{sse2,avx2,avx512}.cpp after element_soa_impl.inc, whose pack type P,
-// width W and ld/st it uses.
+// width W, ld/st and transpose it uses.
+//
+// Register plan of one step (round 2, docs/rod.md "Partitioned factor, round 2"). Every 6x6
+// product is written so that one factor is a pack in a register and the other a memory operand
+// of the FMA, read back from what this step already stored in the factor: S_t -= G_t W_t^T is
+// taken as (W_t G_t^T)_rk = w_r . g_k (row r of W in registers, the rows g_k, k < r, of G_t
+// already stored), the spike C_t = -H_{t-1} W_t^T as -V_{t-1} G_t^T (V = C L^{-T}, H = V D^{-1})
+// and the Schur sum H V^T as (H V^T)_rk = h_r . v_k. So no 6x6 intermediate lives in a stack
+// buffer, and the factor keeps V instead of H (the solve multiplies by D^{-1} itself). The
+// LDL^T of S_t is up-looking (row r of L and D_r as soon as row r of S_t is complete), so the
+// S update and the factorisation share one pass over the rows. All loops have constant trip
+// counts and are unrolled: every address is a per-step base pointer plus a constant. The
+// inputs of step t + 1 are gathered while step t computes, by vector loads and in-register
+// transposes only (36 = 4 * 8 + 4: the last four numbers by 256-bit loads and a 4 x 8 transpose).
 #include "tridiag_soa.hpp"
 
 namespace cathlab::rod::soa::CATHLAB_SOA_NS {
@@ -9,322 +22,453 @@ namespace {
 
 typedef decltype(P{} > 0.0) Mask;
 
-struct M6 {
-  P a[6][6];  // [row][col]
-};
-struct V6 {
-  P v[6];
-};
+#define SOA_UNROLL _Pragma("GCC unroll 8")
 
-#define SOA_FOR6(i) _Pragma("GCC unroll 6") for (int i = 0; i < 6; ++i)
+// factor storage per step t (in packs): L (15: strict lower, row-major), 1/D (6), G (36,
+// row-major), V (36, row-major: rows = the left separator's); G_r (36) after the last step
+constexpr int kStep = kTriStep, kL = 0, kD = 15, kG = 21, kV = 57;
+static_assert(kV + 36 == kStep, "factor step layout");
+constexpr int li(int r, int k) { return r * (r - 1) / 2 + k; }
 
-// factor storage per step t (in packs): L (36, row-major, strict lower used), 1/D (6), G (36),
-// H (36); G_r after the last step
-constexpr int kStep = 114, kL = 0, kD = 36, kG = 42, kH = 78;
-
-SOA_INL double* pk(const TriViews& v, int step, int part) { return v.store + (step * kStep + part) * W; }
-SOA_INL void st6(double* p, const M6& m) { SOA_FOR6(r) SOA_FOR6(c) st(p + (6 * r + c) * W, m.a[r][c]); }
-SOA_INL void ld6(const double* p, M6& m) { SOA_FOR6(r) SOA_FOR6(c) m.a[r][c] = ld(p + (6 * r + c) * W); }
-
-// X with X L^T = K (L unit lower): rows of K forward-substituted, in place
-SOA_INL void solve_lt(const M6& l, M6& x) {
-  SOA_FOR6(r)
-  for (int c = 1; c < 6; ++c) {
-    P s = x.a[r][c];
-    for (int k = 0; k < c; ++k) s -= x.a[r][k] * l.a[c][k];
-    x.a[r][c] = s;
-  }
-}
-// lane j's block of step t: real (and which) or one of the identity blocks in front
-SOA_INL bool lane_block(const TriViews& v, int j, int t, int& g) {
-  const int pad = v.steps - v.len[j];
-  g = v.first[j] + t - pad;
-  return t >= pad;
-}
-SOA_INL const double* blk(const double* base, const TriViews& v, int i) {
-  return base + static_cast<long>(i) * v.blk_stride;
-}
+SOA_INL P ldp(const double* base, int pack) { return ld(base + pack * W); }
+SOA_INL void stp(double* base, int pack, P x) { st(base + pack * W, x); }
 
 constexpr double kZero36[36] = {};
 constexpr double kIdent36[36] = {1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0,
                                  0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 1};
+alignas(64) constexpr double kZero8[8] = {};
 
-// one step's inputs in lanes: the lower triangle of K_tt (by columns), K_{t,t-1} (row-major:
-// off[g-1]^T row-major is off[g-1] column-major, the same 36 numbers), the shifts (zero on the
-// identity blocks), and on a segment's first block the left separator's coupling
-struct StepIn {
-  alignas(64) double d[36][W];  // K_tt column-major (the lower triangle is used)
-  alignas(64) double k[36][W];
-  alignas(64) double c[36][W];
-  alignas(64) double sh[2][W];
-  bool has_c;
-};
-
-// 36 numbers from each lane's pointer into out[36][W]: whole tiles of W by vector loads and a
-// transpose, the rest (36 mod W) one by one
-SOA_INL void gather36(const double* const* src, double (*out)[W]) {
-  constexpr int tiles = 36 / W;
-  for (int tl = 0; tl < tiles; ++tl) {
-    P r[W], c[W];
-    for (int j = 0; j < W; ++j) r[j] = ld(src[j] + tl * W);
-    transpose(r, c);
-    for (int i = 0; i < W; ++i) st(out[tl * W + i], c[i]);
+#if CATHLAB_SOA_W == 8
+typedef double P4 __attribute__((vector_size(32)));
+typedef double P2 __attribute__((vector_size(16)));
+SOA_INL P4 ld4(const double* p) {
+  P4 r;
+  __builtin_memcpy(&r, p, sizeof r);
+  return r;
+}
+SOA_INL P2 ld2(const double* p) {
+  P2 r;
+  __builtin_memcpy(&r, p, sizeof r);
+  return r;
+}
+SOA_INL void st4(double* p, P4 v) { __builtin_memcpy(p, &v, sizeof v); }
+SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+// 4 x 4 transposes inside both 256-bit halves: c[i][4h + p] = u[p][4h + i]
+SOA_INL void transpose4x2(const P* u, P* c) {
+  const P t0 = __builtin_shufflevector(u[0], u[1], 0, 8, 2, 10, 4, 12, 6, 14);
+  const P t1 = __builtin_shufflevector(u[0], u[1], 1, 9, 3, 11, 5, 13, 7, 15);
+  const P t2 = __builtin_shufflevector(u[2], u[3], 0, 8, 2, 10, 4, 12, 6, 14);
+  const P t3 = __builtin_shufflevector(u[2], u[3], 1, 9, 3, 11, 5, 13, 7, 15);
+  c[0] = __builtin_shufflevector(t0, t2, 0, 1, 8, 9, 4, 5, 12, 13);
+  c[1] = __builtin_shufflevector(t1, t3, 0, 1, 8, 9, 4, 5, 12, 13);
+  c[2] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
+  c[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
+}
+// numbers i0 .. i0 + 3 of 8 lanes' rows into 4 packs
+SOA_INL void gather4(const double* const* src, int i0, P* c) {
+  P u[4];
+  for (int p = 0; p < 4; ++p)
+    u[p] = __builtin_shufflevector(ld4(src[p] + i0), ld4(src[p + 4] + i0), 0, 1, 2, 3, 4, 5, 6, 7);
+  transpose4x2(u, c);
+}
+SOA_INL void scatter4(double* const* dst, int i0, const P* c) {
+  P u[4];
+  transpose4x2(c, u);
+  for (int p = 0; p < 4; ++p) {
+    st4(dst[p] + i0, __builtin_shufflevector(u[p], u[p], 0, 1, 2, 3));
+    st4(dst[p + 4] + i0, __builtin_shufflevector(u[p], u[p], 4, 5, 6, 7));
   }
-  for (int i = tiles * W; i < 36; ++i)
-    for (int j = 0; j < W; ++j) out[i][j] = src[j][i];
+}
+// numbers i0, i0 + 1 of 8 lanes' rows into 2 packs and back
+SOA_INL void gather2(const double* const* src, int i0, P* c) {
+  P4 q[4];
+  for (int p = 0; p < 4; ++p) q[p] = __builtin_shufflevector(ld2(src[2 * p] + i0), ld2(src[2 * p + 1] + i0), 0, 1, 2, 3);
+  const P m0 = __builtin_shufflevector(q[0], q[1], 0, 1, 2, 3, 4, 5, 6, 7);
+  const P m1 = __builtin_shufflevector(q[2], q[3], 0, 1, 2, 3, 4, 5, 6, 7);
+  c[0] = __builtin_shufflevector(m0, m1, 0, 2, 4, 6, 8, 10, 12, 14);
+  c[1] = __builtin_shufflevector(m0, m1, 1, 3, 5, 7, 9, 11, 13, 15);
+}
+SOA_INL void scatter2(double* const* dst, int i0, const P* c) {
+  const P m0 = __builtin_shufflevector(c[0], c[1], 0, 8, 1, 9, 2, 10, 3, 11);
+  const P m1 = __builtin_shufflevector(c[0], c[1], 4, 12, 5, 13, 6, 14, 7, 15);
+  st2(dst[0] + i0, __builtin_shufflevector(m0, m0, 0, 1));
+  st2(dst[1] + i0, __builtin_shufflevector(m0, m0, 2, 3));
+  st2(dst[2] + i0, __builtin_shufflevector(m0, m0, 4, 5));
+  st2(dst[3] + i0, __builtin_shufflevector(m0, m0, 6, 7));
+  st2(dst[4] + i0, __builtin_shufflevector(m1, m1, 0, 1));
+  st2(dst[5] + i0, __builtin_shufflevector(m1, m1, 2, 3));
+  st2(dst[6] + i0, __builtin_shufflevector(m1, m1, 4, 5));
+  st2(dst[7] + i0, __builtin_shufflevector(m1, m1, 6, 7));
+}
+#elif CATHLAB_SOA_W == 4
+typedef double P2 __attribute__((vector_size(16)));
+SOA_INL P2 ld2(const double* p) {
+  P2 r;
+  __builtin_memcpy(&r, p, sizeof r);
+  return r;
+}
+SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+SOA_INL void gather4(const double* const* src, int i0, P* c) {
+  P r[4];
+  for (int j = 0; j < 4; ++j) r[j] = ld(src[j] + i0);
+  transpose(r, c);
+}
+SOA_INL void scatter4(double* const* dst, int i0, const P* c) {
+  P r[4];
+  transpose(c, r);
+  for (int j = 0; j < 4; ++j) st(dst[j] + i0, r[j]);
+}
+SOA_INL void gather2(const double* const* src, int i0, P* c) {
+  const P m0 = __builtin_shufflevector(ld2(src[0] + i0), ld2(src[1] + i0), 0, 1, 2, 3);
+  const P m1 = __builtin_shufflevector(ld2(src[2] + i0), ld2(src[3] + i0), 0, 1, 2, 3);
+  c[0] = __builtin_shufflevector(m0, m1, 0, 2, 4, 6);
+  c[1] = __builtin_shufflevector(m0, m1, 1, 3, 5, 7);
+}
+SOA_INL void scatter2(double* const* dst, int i0, const P* c) {
+  const P m0 = __builtin_shufflevector(c[0], c[1], 0, 4, 1, 5);
+  const P m1 = __builtin_shufflevector(c[0], c[1], 2, 6, 3, 7);
+  st2(dst[0] + i0, __builtin_shufflevector(m0, m0, 0, 1));
+  st2(dst[1] + i0, __builtin_shufflevector(m0, m0, 2, 3));
+  st2(dst[2] + i0, __builtin_shufflevector(m1, m1, 0, 1));
+  st2(dst[3] + i0, __builtin_shufflevector(m1, m1, 2, 3));
+}
+#else
+#error "tridiag_soa_impl: 4 or 8 lanes"
+#endif
+
+// 36 numbers of each lane's block into packs out + i * W (i in 0..35); with lower, only the
+// lower triangle of a column-major block (row i % 6 >= column i / 6) is stored
+template <bool lower>
+SOA_INL void gather36(const double* const* src, double* out) {
+  constexpr auto want = [](int i) { return !lower || i % 6 >= i / 6; };
+  SOA_UNROLL for (int i0 = 0; i0 < 36; i0 += W) {
+    P c[W];
+    if (i0 + W <= 36) {
+      if constexpr (W == 8) {
+        P r[8];
+        for (int j = 0; j < 8; ++j) r[j] = ld(src[j] + i0);
+        transpose(r, c);
+      } else {
+        gather4(src, i0, c);
+      }
+      for (int i = 0; i < W; ++i)
+        if (want(i0 + i)) stp(out, i0 + i, c[i]);
+    } else {
+      gather4(src, i0, c);  // W == 8: the last 4
+      for (int i = 0; i < 4; ++i)
+        if (want(i0 + i)) stp(out, i0 + i, c[i]);
+    }
+  }
 }
 
-SOA_INL void gather_step(const TriViews& v, int t, StepIn& s) {
-  s.has_c = false;
+// one step's inputs in lanes: the lower triangle of K_tt (column-major), K_{t,t-1} row-major
+// (off[g-1]^T row-major is off[g-1] column-major: the same 36 numbers)
+struct StepIn {
+  alignas(64) double d[36 * W];
+  alignas(64) double k[36 * W];
+};
+
+struct Lanes {
+  const double* dbase[W];  // diag block of step t at dbase[j] + t * bs (t >= pad_j)
+  const double* kbase[W];  // off block of step t at kbase[j] + t * bs (t > pad_j)
+  int pad[W];
+  long bs;
+};
+
+SOA_INL void gather_step(const Lanes& ln, int t, StepIn& s) {
   const double* dp[W];
   const double* kp[W];
-  for (int j = 0; j < W; ++j) {
-    int g;
-    const bool real = lane_block(v, j, t, g);
-    const int pad = v.steps - v.len[j];
-    dp[j] = real ? blk(v.diag, v, g) : kIdent36;
-    kp[j] = (real && t > pad) ? blk(v.off, v, g - 1) : kZero36;
-    s.sh[0][j] = real ? v.shift_pos : 0.0;
-    s.sh[1][j] = real ? v.shift_rot : 0.0;
-    s.has_c = s.has_c || (t == pad && j > 0);
+  if (t >= 2) {  // every lane past its padding (pad is 0 or 1)
+    const long o = t * ln.bs;
+    for (int j = 0; j < W; ++j) {
+      dp[j] = ln.dbase[j] + o;
+      kp[j] = ln.kbase[j] + o;
+    }
+  } else {
+    for (int j = 0; j < W; ++j) {
+      dp[j] = t >= ln.pad[j] ? ln.dbase[j] + t * ln.bs : kIdent36;
+      kp[j] = t > ln.pad[j] ? ln.kbase[j] + t * ln.bs : kZero36;
+    }
   }
-  gather36(dp, s.d);
-  gather36(kp, s.k);
-  if (!s.has_c) return;
-  for (int j = 0; j < W; ++j) {
-    const bool first = t == v.steps - v.len[j] && j > 0;
-    const double* ci = first ? blk(v.off, v, v.first[j] - 1) : kZero36;
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 6; ++c) s.c[6 * r + c][j] = ci[r + 6 * c];
+  gather36<true>(dp, s.d);
+  gather36<false>(kp, s.k);
+}
+
+// step t of the segments' elimination. prv: factor of step t-1, cur: of step t; cin: the left
+// separators' coupling entering at this step (C(r,k) at pack r + 6k), sl: their Schur sum
+// (lower triangle, row-major)
+template <bool first, bool with_c>
+SOA_INL void factor_step(const StepIn& in, const double* cin, P sp, P sr, const double* prv,
+                         double* cur, P* sl, Mask& ok) {
+  P dinv[6];
+  SOA_UNROLL for (int r = 0; r < 6; ++r) {
+    // row r of S_t = K_tt + shift - W_t G_t^T
+    P s[6];
+    SOA_UNROLL for (int k = 0; k <= r; ++k) s[k] = ldp(in.d, r + 6 * k);
+    s[r] += r < 3 ? sp : sr;
+    if constexpr (!first) {
+      P w[6];  // row r of W_t = K_{t,t-1} L_{t-1}^{-T}
+      SOA_UNROLL for (int c = 0; c < 6; ++c) w[c] = ldp(in.k, 6 * r + c);
+      SOA_UNROLL for (int c = 1; c < 6; ++c) SOA_UNROLL for (int q = 0; q < c; ++q) w[c] -= w[q] * ldp(prv, kL + li(c, q));
+      P g[6];
+      SOA_UNROLL for (int c = 0; c < 6; ++c) {
+        g[c] = w[c] * ldp(prv, kD + c);
+        stp(cur, kG + 6 * r + c, g[c]);
+      }
+      SOA_UNROLL for (int k = 0; k < r; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) s[k] -= w[q] * ldp(cur, kG + 6 * k + q);
+      SOA_UNROLL for (int q = 0; q < 6; ++q) s[r] -= w[q] * g[q];
+    }
+    // row r of the up-looking LDL^T: e = (L D) row r, L_rk = e_k / D_k, D_r = S_rr - e . L_r
+    P e[6], l[6];
+    SOA_UNROLL for (int k = 0; k < r; ++k) {
+      e[k] = s[k];
+      SOA_UNROLL for (int q = 0; q < k; ++q) e[k] -= e[q] * ldp(cur, kL + li(k, q));
+      l[k] = e[k] * dinv[k];
+      stp(cur, kL + li(r, k), l[k]);
+    }
+    P dr = s[r];
+    SOA_UNROLL for (int k = 0; k < r; ++k) dr -= e[k] * l[k];
+    ok &= (dr > 0.0) & (dr < __builtin_inf());
+    dinv[r] = 1.0 / dr;
+    stp(cur, kD + r, dinv[r]);
   }
+  if constexpr (first && !with_c) {
+    SOA_UNROLL for (int i = 0; i < 36; ++i) stp(cur, kV + i, P{});
+    return;
+  }
+  // the spike: row r of C_t = C_in - V_{t-1} G_t^T, of V_t = C_t L_t^{-T}, H = V D^{-1};
+  // the left separator's Schur sum += H_t V_t^T
+  SOA_UNROLL for (int r = 0; r < 6; ++r) {
+    P c[6];
+    SOA_UNROLL for (int k = 0; k < 6; ++k) c[k] = with_c ? ldp(cin, r + 6 * k) : P{};
+    if constexpr (!first) {
+      P vp[6];
+      SOA_UNROLL for (int q = 0; q < 6; ++q) vp[q] = ldp(prv, kV + 6 * r + q);
+      SOA_UNROLL for (int k = 0; k < 6; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) c[k] -= vp[q] * ldp(cur, kG + 6 * k + q);
+    }
+    SOA_UNROLL for (int k = 1; k < 6; ++k) SOA_UNROLL for (int q = 0; q < k; ++q) c[k] -= c[q] * ldp(cur, kL + li(k, q));
+    P h[6];
+    SOA_UNROLL for (int k = 0; k < 6; ++k) {
+      stp(cur, kV + 6 * r + k, c[k]);
+      h[k] = c[k] * dinv[k];
+    }
+    SOA_UNROLL for (int k = 0; k < r; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, k) + r] += h[q] * ldp(cur, kV + 6 * k + q);
+    SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, r) + r] += h[q] * c[q];
+  }
+}
+
+// lane j's block index and padding, and its pointers into diag / off
+SOA_INL Lanes lanes_of(const TriViews& v) {
+  Lanes ln;
+  ln.bs = v.blk_stride;
+  for (int j = 0; j < W; ++j) {
+    ln.pad[j] = v.steps - v.len[j];
+    const long g0 = v.first[j] - ln.pad[j];  // block of step 0 (may be a padding position)
+    ln.dbase[j] = v.diag + g0 * ln.bs;
+    ln.kbase[j] = v.off + (g0 - 1) * ln.bs;
+  }
+  return ln;
 }
 
 }  // namespace
 
 bool tri_factor(const TriViews& v, TriSep& sep) {
-  // Row by row, the 6x6 intermediates (W_t, C_t, V_t) in small local arrays read as memory
-  // operands: whole-matrix temporaries do not fit the register file and the compiler's spills
-  // of them cost more than the arithmetic (measured: ~2x the factor's time)
   const int ns = v.steps;
-  P sl[6][6];  // the left separator's Schur sum, lower triangle
-  SOA_FOR6(r) SOA_FOR6(k) sl[r][k] = P{};
+  const Lanes ln = lanes_of(v);
+  double* const store = v.store;
+  constexpr long ss = static_cast<long>(kStep) * W;
+  P sl[21];  // the left separator's Schur sum, lower triangle (pack li(r, k) + r)
+  SOA_UNROLL for (int i = 0; i < 21; ++i) sl[i] = P{};
   Mask ok = Mask{} - 1;  // all ones
-  // double-buffered: step t + 1 is gathered before step t is computed, so that the vector
-  // loads never wait on the gather's scalar stores (store-to-load forwarding cannot combine them)
-  StepIn buf[2];
-  gather_step(v, 0, buf[0]);
-  P wb[6][6], cb[6][6], vb[6][6];
-  for (int t = 0; t < ns; ++t) {
-    if (t + 1 < ns) gather_step(v, t + 1, buf[(t + 1) & 1]);
-    const StepIn& in = buf[t & 1];
-    P a[6][6];  // S_t, lower triangle
-    {
-      for (int k = 0; k < 6; ++k)
-        for (int r = k; r < 6; ++r) a[r][k] = ld(in.d[r + 6 * k]);
-      const P sp = ld(in.sh[0]), sr = ld(in.sh[1]);
-      SOA_FOR3(i) {
-        a[i][i] += sp;
-        a[i + 3][i + 3] += sr;
-      }
-    }
-    if (t > 0) {
-      const double* lp = pk(v, t - 1, kL);
-      const double* hp = pk(v, t - 1, kH);
-      P dp[6];
-      SOA_FOR6(q) dp[q] = ld(pk(v, t - 1, kD + q));
-      SOA_FOR6(r) {
-        // row r of W_t = K_{t,t-1} L_{t-1}^{-T}, of G_t = W_t D_{t-1}^{-1}, of S_t -= G_t W_t^T
-        P w[6];
-        SOA_FOR6(c) w[c] = ld(in.k[6 * r + c]);
-        for (int c = 1; c < 6; ++c)
-          for (int q = 0; q < c; ++q) w[c] -= w[q] * ld(lp + (6 * c + q) * W);
-        P g[6];
-        SOA_FOR6(c) {
-          wb[r][c] = w[c];
-          g[c] = w[c] * dp[c];
-          st(pk(v, t, kG + 6 * r + c), g[c]);
-        }
-        for (int k = 0; k <= r; ++k) {
-          P s = a[r][k];
-          SOA_FOR6(q) s -= g[q] * wb[k][q];
-          a[r][k] = s;
-        }
-      }
-      // the spike: C_t = C_in - H_{t-1} W_t^T
-      SOA_FOR6(r) {
-        P h[6];
-        SOA_FOR6(q) h[q] = ld(hp + (6 * r + q) * W);
-        SOA_FOR6(k) {
-          P s = in.has_c ? ld(in.c[6 * r + k]) : P{};
-          SOA_FOR6(q) s -= h[q] * wb[k][q];
-          cb[r][k] = s;
-        }
-      }
-    } else {
-      SOA_FOR6(r) SOA_FOR6(k) cb[r][k] = in.has_c ? ld(in.c[6 * r + k]) : P{};
-    }
-    // LDL^T of the lower triangle: a -> unit L (strict lower), dinv = 1 / D
-    P dinv[6];
-    SOA_FOR6(q) {
-      const P dq = a[q][q];
-      ok &= (dq > 0.0) & (dq < __builtin_inf());
-      const P inv = 1.0 / dq;
-      dinv[q] = inv;
-      for (int r = q + 1; r < 6; ++r) {
-        const P lr = a[r][q] * inv;
-        for (int k = q + 1; k <= r; ++k) a[r][k] -= lr * a[k][q];
-      }
-      for (int r = q + 1; r < 6; ++r) a[r][q] *= inv;
-    }
-    for (int r = 1; r < 6; ++r)
-      for (int k = 0; k < r; ++k) st(pk(v, t, kL + 6 * r + k), a[r][k]);
-    SOA_FOR6(q) st(pk(v, t, kD + q), dinv[q]);
-    // rows of V = C L^{-T}, H = V D^{-1}; the left separator's Schur sum += H V^T
-    SOA_FOR6(r) {
-      P x[6];
-      SOA_FOR6(c) x[c] = cb[r][c];
-      for (int c = 1; c < 6; ++c)
-        for (int q = 0; q < c; ++q) x[c] -= x[q] * a[c][q];
-      P h[6];
-      SOA_FOR6(c) {
-        vb[r][c] = x[c];
-        h[c] = x[c] * dinv[c];
-        st(pk(v, t, kH + 6 * r + c), h[c]);
-      }
-      for (int k = 0; k <= r; ++k) {
-        P s = sl[r][k];
-        SOA_FOR6(q) s += h[q] * vb[k][q];
-        sl[r][k] = s;
-      }
-    }
-  }
-  M6 lprev, hprev;
-  V6 dprev;
-  ld6(pk(v, ns - 1, kL), lprev);
-  ld6(pk(v, ns - 1, kH), hprev);
-  SOA_FOR6(q) dprev.v[q] = ld(pk(v, ns - 1, kD + q));
-  // the right separator: W_r = K_{r,last} L^{-T}, G_r, its Schur term, and the fill to the left one
-  alignas(64) double kr[36][W];
+  // shifts: zero on the identity blocks in front of a segment (step 0 only)
+  P sp0{}, sr0{};
   for (int j = 0; j < W; ++j) {
-    const double* o = (j < v.lanes - 1) ? blk(v.off, v, v.first[j] + v.len[j] - 1) : nullptr;
-    for (int r = 0; r < 6; ++r)
-      for (int c = 0; c < 6; ++c) kr[6 * r + c][j] = o ? o[c + 6 * r] : 0.0;
+    sp0[j] = ln.pad[j] == 0 ? v.shift_pos : 0.0;
+    sr0[j] = ln.pad[j] == 0 ? v.shift_rot : 0.0;
   }
-  M6 w, gr, sr, fl;
-  SOA_FOR6(r) SOA_FOR6(k) w.a[r][k] = ld(kr[6 * r + k]);
-  solve_lt(lprev, w);
-  SOA_FOR6(r) SOA_FOR6(k) gr.a[r][k] = w.a[r][k] * dprev.v[k];
-  SOA_FOR6(r) SOA_FOR6(k) {
-    P s = P{}, f = P{};
-    SOA_FOR6(q) {
-      s += gr.a[r][q] * w.a[k][q];
-      f -= hprev.a[r][q] * w.a[k][q];
+  const P sp = splat(v.shift_pos), sr = splat(v.shift_rot);
+  // the left separators' couplings K_{q, first} enter at the segment's first step, 0 or 1
+  alignas(64) double cin[2][36 * W];
+  bool has_c[2] = {false, false};
+  for (int t = 0; t < 2; ++t) {
+    const double* cp[W];
+    for (int j = 0; j < W; ++j) {
+      const bool here = j > 0 && j < v.lanes && ln.pad[j] == t;
+      cp[j] = here ? v.off + static_cast<long>(v.first[j] - 1) * ln.bs : kZero36;
+      has_c[t] = has_c[t] || here;
     }
-    sr.a[r][k] = s;
-    fl.a[r][k] = f;
+    gather36<false>(cp, cin[t]);
   }
-  st6(pk(v, ns, 0), gr);
-  // to the separators, per lane, column-major
-  alignas(64) double o[3][36][W];
-  SOA_FOR6(r) SOA_FOR6(k) {
-    st(o[0][r + 6 * k], sr.a[r][k]);
-    st(o[1][r + 6 * k], k <= r ? sl[r][k] : sl[k][r]);
-    st(o[2][r + 6 * k], fl.a[r][k]);
+  // double-buffered: step t + 1 is gathered before step t is computed (its loads run ahead)
+  StepIn buf[2];
+  gather_step(ln, 0, buf[0]);
+  if (ns > 1) gather_step(ln, 1, buf[1]);
+  if (has_c[0])
+    factor_step<true, true>(buf[0], cin[0], sp0, sr0, store, store, sl, ok);
+  else
+    factor_step<true, false>(buf[0], cin[0], sp0, sr0, store, store, sl, ok);
+  for (int t = 1; t < ns; ++t) {
+    if (t + 1 < ns) gather_step(ln, t + 1, buf[(t + 1) & 1]);
+    double* cur = store + t * ss;
+    if (t == 1 && has_c[1])
+      factor_step<false, true>(buf[1], cin[1], sp, sr, cur - ss, cur, sl, ok);
+    else
+      factor_step<false, false>(buf[t & 1], cin[1], sp, sr, cur - ss, cur, sl, ok);
+  }
+  // the right separator: W_r = K_{r,last} L^{-T}, G_r = W_r D^{-1}, its Schur term G_r W_r^T,
+  // and the fill to the left one, -H_last W_r^T = -V_last G_r^T
+  const double* last = store + (ns - 1) * ss;
+  double* gr = store + ns * ss;
+  alignas(64) double kr[36 * W];
+  {
+    const double* kp[W];
+    for (int j = 0; j < W; ++j)
+      kp[j] = (j < v.lanes - 1) ? v.off + static_cast<long>(v.first[j] + v.len[j] - 1) * ln.bs : kZero36;
+    gather36<false>(kp, kr);
+  }
+  alignas(64) double o[3][36 * W];  // to the separators, column-major
+  SOA_UNROLL for (int r = 0; r < 6; ++r) {
+    P w[6];
+    SOA_UNROLL for (int c = 0; c < 6; ++c) w[c] = ldp(kr, 6 * r + c);
+    SOA_UNROLL for (int c = 1; c < 6; ++c) SOA_UNROLL for (int q = 0; q < c; ++q) w[c] -= w[q] * ldp(last, kL + li(c, q));
+    SOA_UNROLL for (int c = 0; c < 6; ++c) stp(gr, 6 * r + c, w[c] * ldp(last, kD + c));
+    SOA_UNROLL for (int k = 0; k <= r; ++k) {
+      P s = P{};
+      SOA_UNROLL for (int q = 0; q < 6; ++q) s += w[q] * ldp(gr, 6 * k + q);
+      stp(o[0], r + 6 * k, s);
+      stp(o[0], k + 6 * r, s);
+    }
+  }
+  SOA_UNROLL for (int r = 0; r < 6; ++r) SOA_UNROLL for (int k = 0; k < 6; ++k) {
+    P f = P{};
+    SOA_UNROLL for (int q = 0; q < 6; ++q) f -= ldp(last, kV + 6 * r + q) * ldp(gr, 6 * k + q);
+    stp(o[2], r + 6 * k, f);
+    const P s = k <= r ? sl[li(r, k) + r] : sl[li(k, r) + k];
+    stp(o[1], r + 6 * k, s);
   }
   for (int j = 0; j < v.lanes; ++j)
     for (int i = 0; i < 36; ++i) {
-      sep.schur_right[j][i] = o[0][i][j];
-      sep.schur_left[j][i] = o[1][i][j];
-      sep.fill[j][i] = o[2][i][j];
+      sep.schur_right[j][i] = o[0][i * W + j];
+      sep.schur_left[j][i] = o[1][i * W + j];
+      sep.fill[j][i] = o[2][i * W + j];
     }
   bool all = true;
   for (int j = 0; j < W; ++j) all = all && ok[j] != 0;
   return all;
 }
 
+namespace {
+// per lane the row of x / b of step t (a dummy row on the padding in front)
+struct VecLanes {
+  long base[W];  // row of step t at base[j] + t * vs doubles
+  int pad[W];
+};
+SOA_INL VecLanes vec_lanes(const TriViews& v, int vs) {
+  VecLanes vl;
+  for (int j = 0; j < W; ++j) {
+    vl.pad[j] = v.steps - v.len[j];
+    vl.base[j] = static_cast<long>(v.first[j] - vl.pad[j]) * vs;
+  }
+  return vl;
+}
+SOA_INL void load6(const double* const* src, P* r) {
+  gather4(src, 0, r);
+  gather2(src, 4, r + 4);
+}
+SOA_INL void store6(double* const* dst, const P* r) {
+  scatter4(dst, 0, r);
+  scatter2(dst, 4, r + 4);
+}
+}  // namespace
+
 void tri_forward(const TriViews& v, const double* b, double* x, int vs, double (*left)[6], double (*right)[6]) {
   const int ns = v.steps;
-  V6 zp{}, acc{};
+  const VecLanes vl = vec_lanes(v, vs);
+  const double* const store = v.store;
+  constexpr long ss = static_cast<long>(kStep) * W;
+  alignas(64) double sink[8];
+  P zp[6], acc[6];
+  SOA_UNROLL for (int i = 0; i < 6; ++i) zp[i] = acc[i] = P{};
   for (int t = 0; t < ns; ++t) {
-    alignas(64) double in[6][W];
+    const double* src[W];
+    double* dst[W];
     for (int j = 0; j < W; ++j) {
-      int g;
-      const bool real = lane_block(v, j, t, g);
-      for (int i = 0; i < 6; ++i) in[i][j] = real ? b[static_cast<long>(g) * vs + i] : 0.0;
+      const bool real = t >= vl.pad[j];
+      src[j] = real ? b + vl.base[j] + static_cast<long>(t) * vs : kZero8;
+      dst[j] = real ? x + vl.base[j] + static_cast<long>(t) * vs : sink;
     }
-    V6 r;
-    SOA_FOR6(i) r.v[i] = ld(in[i]);
-    if (t > 0) {
-      const double* gp = pk(v, t, kG);
-      SOA_FOR6(i) SOA_FOR6(k) r.v[i] -= ld(gp + (6 * i + k) * W) * zp.v[k];
-    }
-    const double* lp = pk(v, t, kL);
-    for (int i = 1; i < 6; ++i)
-      for (int k = 0; k < i; ++k) r.v[i] -= ld(lp + (6 * i + k) * W) * r.v[k];
-    const double* hp = pk(v, t, kH);
-    SOA_FOR6(i) SOA_FOR6(k) acc.v[i] += ld(hp + (6 * i + k) * W) * r.v[k];
-    SOA_FOR6(i) st(in[i], r.v[i]);
-    for (int j = 0; j < W; ++j) {
-      int g;
-      if (lane_block(v, j, t, g))
-        for (int i = 0; i < 6; ++i) x[static_cast<long>(g) * vs + i] = in[i][j];
-    }
-    zp = r;
+    P r[6];
+    load6(src, r);
+    const double* f = store + t * ss;
+    if (t > 0) SOA_UNROLL for (int i = 0; i < 6; ++i) SOA_UNROLL for (int k = 0; k < 6; ++k) r[i] -= ldp(f, kG + 6 * i + k) * zp[k];
+    SOA_UNROLL for (int i = 1; i < 6; ++i) SOA_UNROLL for (int k = 0; k < i; ++k) r[i] -= ldp(f, kL + li(i, k)) * r[k];
+    // the left separator's term H_t z_t = V_t (D_t^{-1} z_t)
+    P y[6];
+    SOA_UNROLL for (int k = 0; k < 6; ++k) y[k] = r[k] * ldp(f, kD + k);
+    SOA_UNROLL for (int i = 0; i < 6; ++i) SOA_UNROLL for (int k = 0; k < 6; ++k) acc[i] += ldp(f, kV + 6 * i + k) * y[k];
+    store6(dst, r);
+    SOA_UNROLL for (int i = 0; i < 6; ++i) zp[i] = r[i];
   }
-  V6 accr{};
-  const double* gr = pk(v, ns, 0);
-  SOA_FOR6(i) SOA_FOR6(k) accr.v[i] += ld(gr + (6 * i + k) * W) * zp.v[k];
-  alignas(64) double o[2][6][W];
-  SOA_FOR6(i) {
-    st(o[0][i], acc.v[i]);
-    st(o[1][i], accr.v[i]);
+  P accr[6];
+  const double* gr = store + ns * ss;
+  SOA_UNROLL for (int i = 0; i < 6; ++i) {
+    accr[i] = P{};
+    SOA_UNROLL for (int k = 0; k < 6; ++k) accr[i] += ldp(gr, 6 * i + k) * zp[k];
+  }
+  alignas(64) double o[2][6 * W];
+  SOA_UNROLL for (int i = 0; i < 6; ++i) {
+    stp(o[0], i, acc[i]);
+    stp(o[1], i, accr[i]);
   }
   for (int j = 0; j < v.lanes; ++j)
     for (int i = 0; i < 6; ++i) {
-      left[j][i] = o[0][i][j];
-      right[j][i] = o[1][i][j];
+      left[j][i] = o[0][i * W + j];
+      right[j][i] = o[1][i * W + j];
     }
 }
 
 void tri_backward(const TriViews& v, double* x, int vs) {
   const int ns = v.steps;
-  alignas(64) double in[2][6][W];
+  const VecLanes vl = vec_lanes(v, vs);
+  const double* const store = v.store;
+  constexpr long ss = static_cast<long>(kStep) * W;
+  alignas(64) double in[2][6 * W];
   for (int j = 0; j < W; ++j) {
     const bool hl = j > 0 && j < v.lanes, hr = j < v.lanes - 1;
     for (int i = 0; i < 6; ++i) {
-      in[0][i][j] = hl ? x[static_cast<long>(v.first[j] - 1) * vs + i] : 0.0;
-      in[1][i][j] = hr ? x[static_cast<long>(v.first[j] + v.len[j]) * vs + i] : 0.0;
+      in[0][i * W + j] = hl ? x[static_cast<long>(v.first[j] - 1) * vs + i] : 0.0;
+      in[1][i * W + j] = hr ? x[static_cast<long>(v.first[j] + v.len[j]) * vs + i] : 0.0;
     }
   }
-  V6 xl, xn;
-  SOA_FOR6(i) {
-    xl.v[i] = ld(in[0][i]);
-    xn.v[i] = ld(in[1][i]);
+  P xl[6], xn[6];
+  SOA_UNROLL for (int i = 0; i < 6; ++i) {
+    xl[i] = ldp(in[0], i);
+    xn[i] = ldp(in[1], i);
   }
-  const double* gn = pk(v, ns, 0);
+  alignas(64) double sink[8];
+  const double* gn = store + ns * ss;
   for (int t = ns - 1; t >= 0; --t) {
-    alignas(64) double z[6][W];
+    const double* src[W];
+    double* dst[W];
     for (int j = 0; j < W; ++j) {
-      int g;
-      const bool real = lane_block(v, j, t, g);
-      for (int i = 0; i < 6; ++i) z[i][j] = real ? x[static_cast<long>(g) * vs + i] : 0.0;
+      const bool real = t >= vl.pad[j];
+      dst[j] = real ? x + vl.base[j] + static_cast<long>(t) * vs : sink;
+      src[j] = real ? dst[j] : kZero8;
     }
-    const double* dp = pk(v, t, kD);
-    const double* hp = pk(v, t, kH);
-    V6 r;
-    SOA_FOR6(i) r.v[i] = ld(z[i]) * ld(dp + i * W);
-    SOA_FOR6(i) SOA_FOR6(k) r.v[k] -= ld(gn + (6 * i + k) * W) * xn.v[i] + ld(hp + (6 * i + k) * W) * xl.v[i];
-    const double* lp = pk(v, t, kL);
-    for (int i = 4; i >= 0; --i)
-      for (int k = i + 1; k < 6; ++k) r.v[i] -= ld(lp + (6 * k + i) * W) * r.v[k];
-    SOA_FOR6(i) st(z[i], r.v[i]);
-    for (int j = 0; j < W; ++j) {
-      int g;
-      if (lane_block(v, j, t, g))
-        for (int i = 0; i < 6; ++i) x[static_cast<long>(g) * vs + i] = z[i][j];
+    const double* f = store + t * ss;
+    P z[6];
+    load6(src, z);
+    // x_t = D^{-1} (z - V_t^T x_left) - G_{t+1}^T x_{t+1}, then L_t^T x_t = that
+    SOA_UNROLL for (int k = 0; k < 6; ++k) SOA_UNROLL for (int i = 0; i < 6; ++i) z[k] -= ldp(f, kV + 6 * i + k) * xl[i];
+    P r[6];
+    SOA_UNROLL for (int k = 0; k < 6; ++k) {
+      r[k] = z[k] * ldp(f, kD + k);
+      SOA_UNROLL for (int i = 0; i < 6; ++i) r[k] -= ldp(gn, 6 * i + k) * xn[i];
     }
-    xn = r;
-    gn = pk(v, t, kG);
+    SOA_UNROLL for (int i = 4; i >= 0; --i) SOA_UNROLL for (int k = i + 1; k < 6; ++k) r[i] -= ldp(f, kL + li(k, i)) * r[k];
+    store6(dst, r);
+    SOA_UNROLL for (int i = 0; i < 6; ++i) xn[i] = r[i];
+    gn = f + kG * W;
   }
 }
 
