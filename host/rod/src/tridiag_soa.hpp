@@ -22,7 +22,7 @@ struct TriViews {
   const double* off = nullptr;   // off[i] = K_{i,i+1}
   int blk_stride = 36;
   double shift_pos = 0.0, shift_rot = 0.0;
-  int lanes = 0, steps = 0;
+  int lanes = 0, steps = 0;  // lanes = the kernel's width, steps >= 3
   int first[8] = {}, len[8] = {};
   double* store = nullptr;  // factor storage: (steps * kTriStep + 36) * lanes doubles
 };

@@ -194,66 +194,75 @@ SOA_INL void gather_step(const Lanes& ln, int t, StepIn& s) {
   gather36<false>(kp, s.k);
 }
 
-// step t of the segments' elimination. prv: factor of step t-1, cur: of step t; cin: the left
-// separators' coupling entering at this step (C(r,k) at pack r + 6k), sl: their Schur sum
-// (lower triangle, row-major)
-template <bool first, bool with_c>
-SOA_INL void factor_step(const StepIn& in, const double* cin, P sp, P sr, const double* prv,
-                         double* cur, P* sl, Mask& ok) {
-  P dinv[6];
-  SOA_UNROLL for (int r = 0; r < 6; ++r) {
-    // row r of S_t = K_tt + shift - W_t G_t^T
-    P s[6];
-    SOA_UNROLL for (int k = 0; k <= r; ++k) s[k] = ldp(in.d, r + 6 * k);
-    s[r] += r < 3 ? sp : sr;
-    if constexpr (!first) {
-      P w[6];  // row r of W_t = K_{t,t-1} L_{t-1}^{-T}
-      SOA_UNROLL for (int c = 0; c < 6; ++c) w[c] = ldp(in.k, 6 * r + c);
-      SOA_UNROLL for (int c = 1; c < 6; ++c) SOA_UNROLL for (int q = 0; q < c; ++q) w[c] -= w[q] * ldp(prv, kL + li(c, q));
-      P g[6];
-      SOA_UNROLL for (int c = 0; c < 6; ++c) {
-        g[c] = w[c] * ldp(prv, kD + c);
-        stp(cur, kG + 6 * r + c, g[c]);
-      }
-      SOA_UNROLL for (int k = 0; k < r; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) s[k] -= w[q] * ldp(cur, kG + 6 * k + q);
-      SOA_UNROLL for (int q = 0; q < 6; ++q) s[r] -= w[q] * g[q];
+// row r of step t's main chain: S_t = K_tt + shift - W_t G_t^T, W_t = K_{t,t-1} L_{t-1}^{-T},
+// G_t = W_t D_{t-1}^{-1}, and row r of its up-looking LDL^T (e = row r of L D, L_rk = e_k / D_k,
+// D_r = S_rr - e . L_r). prv: factor of step t-1, cur: of step t; dinv: 1/D_t so far.
+template <bool first>
+SOA_INL void main_row(int r, const StepIn& in, P sp, P sr, const double* prv, double* cur, P* dinv, Mask& ok) {
+  P s[6];
+  SOA_UNROLL for (int k = 0; k <= r; ++k) s[k] = ldp(in.d, r + 6 * k);
+  s[r] += r < 3 ? sp : sr;
+  if constexpr (!first) {
+    P w[6];
+    SOA_UNROLL for (int c = 0; c < 6; ++c) w[c] = ldp(in.k, 6 * r + c);
+    SOA_UNROLL for (int c = 1; c < 6; ++c) SOA_UNROLL for (int q = 0; q < c; ++q) w[c] -= w[q] * ldp(prv, kL + li(c, q));
+    P g[6];
+    SOA_UNROLL for (int c = 0; c < 6; ++c) {
+      g[c] = w[c] * ldp(prv, kD + c);
+      stp(cur, kG + 6 * r + c, g[c]);
     }
-    // row r of the up-looking LDL^T: e = (L D) row r, L_rk = e_k / D_k, D_r = S_rr - e . L_r
-    P e[6], l[6];
-    SOA_UNROLL for (int k = 0; k < r; ++k) {
-      e[k] = s[k];
-      SOA_UNROLL for (int q = 0; q < k; ++q) e[k] -= e[q] * ldp(cur, kL + li(k, q));
-      l[k] = e[k] * dinv[k];
-      stp(cur, kL + li(r, k), l[k]);
-    }
-    P dr = s[r];
-    SOA_UNROLL for (int k = 0; k < r; ++k) dr -= e[k] * l[k];
-    ok &= (dr > 0.0) & (dr < __builtin_inf());
-    dinv[r] = 1.0 / dr;
-    stp(cur, kD + r, dinv[r]);
+    SOA_UNROLL for (int k = 0; k < r; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) s[k] -= w[q] * ldp(cur, kG + 6 * k + q);
+    SOA_UNROLL for (int q = 0; q < 6; ++q) s[r] -= w[q] * g[q];
   }
+  P e[6], l[6];
+  SOA_UNROLL for (int k = 0; k < r; ++k) {
+    e[k] = s[k];
+    SOA_UNROLL for (int q = 0; q < k; ++q) e[k] -= e[q] * ldp(cur, kL + li(k, q));
+    l[k] = e[k] * dinv[k];
+    stp(cur, kL + li(r, k), l[k]);
+  }
+  P dr = s[r];
+  SOA_UNROLL for (int k = 0; k < r; ++k) dr -= e[k] * l[k];
+  ok &= (dr > 0.0) & (dr < __builtin_inf());
+  dinv[r] = 1.0 / dr;
+  stp(cur, kD + r, dinv[r]);
+}
+
+// row r of step t's spike (needs all of step t's main chain): C_t = C_in - V_{t-1} G_t^T,
+// V_t = C_t L_t^{-T}, H_t = V_t D_t^{-1}, and the left separator's Schur sum += H_t V_t^T.
+// cin: the left separators' coupling entering at this step (C(r,k) at pack r + 6k); sl: the
+// sum's lower triangle (pack li(r, k) + r)
+template <bool first, bool with_c>
+SOA_INL void spike_row(int r, const double* cin, const double* prv, double* cur, P* sl) {
   if constexpr (first && !with_c) {
-    SOA_UNROLL for (int i = 0; i < 36; ++i) stp(cur, kV + i, P{});
+    SOA_UNROLL for (int k = 0; k < 6; ++k) stp(cur, kV + 6 * r + k, P{});
     return;
   }
-  // the spike: row r of C_t = C_in - V_{t-1} G_t^T, of V_t = C_t L_t^{-T}, H = V D^{-1};
-  // the left separator's Schur sum += H_t V_t^T
+  P c[6];
+  SOA_UNROLL for (int k = 0; k < 6; ++k) c[k] = with_c ? ldp(cin, r + 6 * k) : P{};
+  if constexpr (!first) {
+    P vp[6];
+    SOA_UNROLL for (int q = 0; q < 6; ++q) vp[q] = ldp(prv, kV + 6 * r + q);
+    SOA_UNROLL for (int k = 0; k < 6; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) c[k] -= vp[q] * ldp(cur, kG + 6 * k + q);
+  }
+  SOA_UNROLL for (int k = 1; k < 6; ++k) SOA_UNROLL for (int q = 0; q < k; ++q) c[k] -= c[q] * ldp(cur, kL + li(k, q));
+  P h[6];
+  SOA_UNROLL for (int k = 0; k < 6; ++k) {
+    stp(cur, kV + 6 * r + k, c[k]);
+    h[k] = c[k] * ldp(cur, kD + k);
+  }
+  SOA_UNROLL for (int k = 0; k < r; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, k) + r] += h[q] * ldp(cur, kV + 6 * k + q);
+  SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, r) + r] += h[q] * c[q];
+}
+
+// step t's main chain with step t-1's spike interleaved row by row (the spike is off the
+// pivots' serial chain: the core fills the chain's latency with it)
+template <bool spike_first, bool spike_c>
+SOA_INL void pipelined_step(const StepIn& in, const double* cin, P sp, P sr, double* cur, long ss, P* sl, Mask& ok) {
+  P dinv[6];
   SOA_UNROLL for (int r = 0; r < 6; ++r) {
-    P c[6];
-    SOA_UNROLL for (int k = 0; k < 6; ++k) c[k] = with_c ? ldp(cin, r + 6 * k) : P{};
-    if constexpr (!first) {
-      P vp[6];
-      SOA_UNROLL for (int q = 0; q < 6; ++q) vp[q] = ldp(prv, kV + 6 * r + q);
-      SOA_UNROLL for (int k = 0; k < 6; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) c[k] -= vp[q] * ldp(cur, kG + 6 * k + q);
-    }
-    SOA_UNROLL for (int k = 1; k < 6; ++k) SOA_UNROLL for (int q = 0; q < k; ++q) c[k] -= c[q] * ldp(cur, kL + li(k, q));
-    P h[6];
-    SOA_UNROLL for (int k = 0; k < 6; ++k) {
-      stp(cur, kV + 6 * r + k, c[k]);
-      h[k] = c[k] * dinv[k];
-    }
-    SOA_UNROLL for (int k = 0; k < r; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, k) + r] += h[q] * ldp(cur, kV + 6 * k + q);
-    SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, r) + r] += h[q] * c[q];
+    main_row<false>(r, in, sp, sr, cur - ss, cur, dinv, ok);
+    spike_row<spike_first, spike_c>(r, cin, spike_first ? cur - ss : cur - 2 * ss, cur - ss, sl);
   }
 }
 
@@ -273,7 +282,7 @@ SOA_INL Lanes lanes_of(const TriViews& v) {
 }  // namespace
 
 bool tri_factor(const TriViews& v, TriSep& sep) {
-  const int ns = v.steps;
+  const int ns = v.steps;  // >= 3 (the caller's kPartitionMin)
   const Lanes ln = lanes_of(v);
   double* const store = v.store;
   constexpr long ss = static_cast<long>(kStep) * W;
@@ -302,18 +311,29 @@ bool tri_factor(const TriViews& v, TriSep& sep) {
   // double-buffered: step t + 1 is gathered before step t is computed (its loads run ahead)
   StepIn buf[2];
   gather_step(ln, 0, buf[0]);
-  if (ns > 1) gather_step(ln, 1, buf[1]);
+  gather_step(ln, 1, buf[1]);
+  {
+    P dinv[6];
+    SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<true>(r, buf[0], sp0, sr0, store, store, dinv, ok);
+  }
+  // step t: its main chain and step t-1's spike (first at t = 1, with C_in at t = 1, 2)
+  gather_step(ln, 2, buf[0]);
   if (has_c[0])
-    factor_step<true, true>(buf[0], cin[0], sp0, sr0, store, store, sl, ok);
+    pipelined_step<true, true>(buf[1], cin[0], sp, sr, store + ss, ss, sl, ok);
   else
-    factor_step<true, false>(buf[0], cin[0], sp0, sr0, store, store, sl, ok);
-  for (int t = 1; t < ns; ++t) {
+    pipelined_step<true, false>(buf[1], cin[0], sp, sr, store + ss, ss, sl, ok);
+  for (int t = 2; t < ns; ++t) {
     if (t + 1 < ns) gather_step(ln, t + 1, buf[(t + 1) & 1]);
     double* cur = store + t * ss;
-    if (t == 1 && has_c[1])
-      factor_step<false, true>(buf[1], cin[1], sp, sr, cur - ss, cur, sl, ok);
+    asm("" : "+r"(cur));  // no values carried across steps in registers (they spill: measured)
+    if (t == 2 && has_c[1])
+      pipelined_step<false, true>(buf[0], cin[1], sp, sr, cur, ss, sl, ok);
     else
-      factor_step<false, false>(buf[t & 1], cin[1], sp, sr, cur - ss, cur, sl, ok);
+      pipelined_step<false, false>(buf[t & 1], cin[1], sp, sr, cur, ss, sl, ok);
+  }
+  {
+    double* cur = store + (ns - 1) * ss;
+    SOA_UNROLL for (int r = 0; r < 6; ++r) spike_row<false, false>(r, cin[1], cur - ss, cur, sl);
   }
   // the right separator: W_r = K_{r,last} L^{-T}, G_r = W_r D^{-1}, its Schur term G_r W_r^T,
   // and the fill to the left one, -H_last W_r^T = -V_last G_r^T
