@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdint>
 
 #include "element.hpp"
 #include "tridiag_soa.hpp"
@@ -17,8 +18,9 @@ void BlockTridiag::resize(int n) {
   linv.assign(n, Vec6::Zero());
   rot_extra.assign(n, Mat3::Zero());
   lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
-  // (steps * kTriStep + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8
-  part_store.assign(soa::kTriStep * static_cast<std::size_t>(n) + soa::kTriStep * 8 + 36 * 8, 0.0);
+  // (steps * kTriStep + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8, and 8 more
+  // to start it on a cache line (tri_views)
+  part_store.assign(soa::kTriStep * static_cast<std::size_t>(n) + soa::kTriStep * 8 + 36 * 8 + 8, 0.0);
   part_lanes = 0;
 }
 
@@ -115,7 +117,10 @@ soa::TriViews tri_views(const BlockTridiag& t, double sp, double sr) {
     v.first[j] = t.part_first[j];
     v.len[j] = t.part_len[j];
   }
-  v.store = const_cast<double*>(t.part_store.data());  // written by factor only
+  // written by factor only; on a 64-byte boundary: every pack of the factor is one aligned
+  // vector access, none split across cache lines (std::vector gives 16-byte alignment)
+  const auto a = reinterpret_cast<std::uintptr_t>(t.part_store.data());
+  v.store = const_cast<double*>(t.part_store.data()) + ((64 - a % 64) % 64) / sizeof(double);
   return v;
 }
 
@@ -152,7 +157,7 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   if (const int kern = detail::active_packed_kernel(); kern >= 2) {
     const TriFns fns = tri_fns(kern);
     const int nb = hi - lo + 1, nl = fns.lanes;
-    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= long{soa::kTriStep} * size() + soa::kTriStep * 8 + 36 * 8) {
+    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= long{soa::kTriStep} * size() + soa::kTriStep * 8 + 36 * 8 + 8) {
       const int interior = nb - (nl - 1), base = interior / nl, extra = interior % nl;
       part_steps = base + (extra > 0 ? 1 : 0);
       for (int j = 0, at = lo; j < nl; ++j) {
