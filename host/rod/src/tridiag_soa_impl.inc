@@ -64,12 +64,24 @@ SOA_INL void transpose4x2(const P* u, P* c) {
   c[2] = __builtin_shufflevector(t0, t2, 2, 3, 10, 11, 6, 7, 14, 15);
   c[3] = __builtin_shufflevector(t1, t3, 2, 3, 10, 11, 6, 7, 14, 15);
 }
+// [4 numbers at lo | 4 numbers at hi]: a 256-bit load and an insert from memory (ports 0 / 5,
+// where a two-register shuffle takes port 5, which the transposes' other shuffles already load)
+SOA_INL P concat4(const double* lo, const double* hi) {
+  P undef;
+  __asm__("" : "=v"(undef));
+  return __builtin_ia32_insertf64x4_mask(__builtin_ia32_pd512_256pd(ld4(lo)), ld4(hi), 1, undef, static_cast<unsigned char>(0xff));
+}
 // numbers i0 .. i0 + 3 of 8 lanes' rows into 4 packs
 SOA_INL void gather4(const double* const* src, int i0, P* c) {
   P u[4];
-  for (int p = 0; p < 4; ++p)
-    u[p] = __builtin_shufflevector(ld4(src[p] + i0), ld4(src[p + 4] + i0), 0, 1, 2, 3, 4, 5, 6, 7);
+  for (int p = 0; p < 4; ++p) u[p] = concat4(src[p] + i0, src[p + 4] + i0);
   transpose4x2(u, c);
+}
+// numbers i0 .. i0 + 7 of 8 lanes' rows into 8 packs: the first of the transpose's three
+// rounds done by the loads (concat4)
+SOA_INL void gather8(const double* const* src, int i0, P* c) {
+  gather4(src, i0, c);
+  gather4(src, i0 + 4, c + 4);
 }
 SOA_INL void scatter4(double* const* dst, int i0, const P* c) {
   P u[4];
@@ -108,6 +120,7 @@ SOA_INL P2 ld2(const double* p) {
   return r;
 }
 SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+SOA_INL void gather8(const double* const*, int, P*) {}
 SOA_INL void gather4(const double* const* src, int i0, P* c) {
   P r[4];
   for (int j = 0; j < 4; ++j) r[j] = ld(src[j] + i0);
@@ -144,13 +157,10 @@ SOA_INL void gather36(const double* const* src, double* out) {
   SOA_UNROLL for (int i0 = 0; i0 < 36; i0 += W) {
     P c[W];
     if (i0 + W <= 36) {
-      if constexpr (W == 8) {
-        P r[8];
-        for (int j = 0; j < 8; ++j) r[j] = ld(src[j] + i0);
-        transpose(r, c);
-      } else {
+      if constexpr (W == 8)
+        gather8(src, i0, c);
+      else
         gather4(src, i0, c);
-      }
       for (int i = 0; i < W; ++i)
         if (want(i0 + i)) stp(out, i0 + i, c[i]);
     } else {
@@ -255,14 +265,72 @@ SOA_INL void spike_row(int r, const double* cin, const double* prv, double* cur,
   SOA_UNROLL for (int q = 0; q < 6; ++q) sl[li(r, r) + r] += h[q] * c[q];
 }
 
-// step t's main chain with step t-1's spike interleaved row by row (the spike is off the
-// pivots' serial chain: the core fills the chain's latency with it)
-template <bool spike_first, bool spike_c>
-SOA_INL void pipelined_step(const StepIn& in, const double* cin, P sp, P sr, double* cur, long ss, P* sl, Mask& ok) {
-  P dinv[6];
-  SOA_UNROLL for (int r = 0; r < 6; ++r) {
-    main_row<false>(r, in, sp, sr, cur - ss, cur, dinv, ok);
-    spike_row<spike_first, spike_c>(r, cin, spike_first ? cur - ss : cur - 2 * ss, cur - ss, sl);
+// rows r and r + 1 of the spike at once (AVX-512: 32 registers hold both rows and their inputs),
+// so that every number of G_t, L_t, D_t and V_t read here is loaded once for two FMAs
+template <bool first, bool with_c>
+SOA_INL void spike_rows2(int r, const double* cin, const double* prv, double* cur, P* sl) {
+  if constexpr (first && !with_c) {
+    SOA_UNROLL for (int k = 0; k < 12; ++k) stp(cur, kV + 6 * r + k, P{});
+    return;
+  }
+  P c0[6], c1[6];
+  SOA_UNROLL for (int k = 0; k < 6; ++k) {
+    c0[k] = with_c ? ldp(cin, r + 6 * k) : P{};
+    c1[k] = with_c ? ldp(cin, r + 1 + 6 * k) : P{};
+  }
+  if constexpr (!first) {
+    P v0[6], v1[6];
+    SOA_UNROLL for (int q = 0; q < 6; ++q) {
+      v0[q] = ldp(prv, kV + 6 * r + q);
+      v1[q] = ldp(prv, kV + 6 * (r + 1) + q);
+    }
+    SOA_UNROLL for (int k = 0; k < 6; ++k) SOA_UNROLL for (int q = 0; q < 6; ++q) {
+      const P g = ldp(cur, kG + 6 * k + q);
+      c0[k] -= v0[q] * g;
+      c1[k] -= v1[q] * g;
+    }
+  }
+  SOA_UNROLL for (int k = 1; k < 6; ++k) SOA_UNROLL for (int q = 0; q < k; ++q) {
+    const P l = ldp(cur, kL + li(k, q));
+    c0[k] -= c0[q] * l;
+    c1[k] -= c1[q] * l;
+  }
+  P h0[6], h1[6];
+  SOA_UNROLL for (int k = 0; k < 6; ++k) {
+    stp(cur, kV + 6 * r + k, c0[k]);
+    stp(cur, kV + 6 * (r + 1) + k, c1[k]);
+    const P d = ldp(cur, kD + k);
+    h0[k] = c0[k] * d;
+    h1[k] = c1[k] * d;
+  }
+  SOA_UNROLL for (int k = 0; k < r; ++k) {
+    P a0 = sl[li(r, k) + r], a1 = sl[li(r + 1, k) + r + 1];
+    SOA_UNROLL for (int q = 0; q < 6; ++q) {
+      const P v = ldp(cur, kV + 6 * k + q);
+      a0 += h0[q] * v;
+      a1 += h1[q] * v;
+    }
+    sl[li(r, k) + r] = a0;
+    sl[li(r + 1, k) + r + 1] = a1;
+  }
+  P a00 = sl[li(r, r) + r], a10 = sl[li(r + 1, r) + r + 1], a11 = sl[li(r + 1, r + 1) + r + 1];
+  SOA_UNROLL for (int q = 0; q < 6; ++q) {
+    a00 += h0[q] * c0[q];
+    a10 += h1[q] * c0[q];
+    a11 += h1[q] * c1[q];
+  }
+  sl[li(r, r) + r] = a00;
+  sl[li(r + 1, r) + r + 1] = a10;
+  sl[li(r + 1, r + 1) + r + 1] = a11;
+}
+
+// step t's spike, all rows (after the main chain of step t)
+template <bool first, bool with_c>
+SOA_INL void spike_step(const double* cin, const double* prv, double* cur, P* sl) {
+  if constexpr (W == 8) {
+    SOA_UNROLL for (int r = 0; r < 6; r += 2) spike_rows2<first, with_c>(r, cin, prv, cur, sl);
+  } else {
+    SOA_UNROLL for (int r = 0; r < 6; ++r) spike_row<first, with_c>(r, cin, prv, cur, sl);
   }
 }
 
@@ -312,28 +380,33 @@ bool tri_factor(const TriViews& v, TriSep& sep) {
   StepIn buf[2];
   gather_step(ln, 0, buf[0]);
   gather_step(ln, 1, buf[1]);
+  // two passes over the steps, each loop small enough for the decoded-uop cache (one loop of
+  // both was ~12.6 KB of AVX-512 code per step and ran at the legacy decoders' 16 bytes per
+  // cycle, measured in docs/rod.md): the main chain, then the spike from the stored factor
   {
     P dinv[6];
     SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<true>(r, buf[0], sp0, sr0, store, store, dinv, ok);
   }
-  // step t: its main chain and step t-1's spike (first at t = 1, with C_in at t = 1, 2)
-  gather_step(ln, 2, buf[0]);
-  if (has_c[0])
-    pipelined_step<true, true>(buf[1], cin[0], sp, sr, store + ss, ss, sl, ok);
-  else
-    pipelined_step<true, false>(buf[1], cin[0], sp, sr, store + ss, ss, sl, ok);
-  for (int t = 2; t < ns; ++t) {
+  for (int t = 1; t < ns; ++t) {
     if (t + 1 < ns) gather_step(ln, t + 1, buf[(t + 1) & 1]);
     double* cur = store + t * ss;
-    asm("" : "+r"(cur));  // no values carried across steps in registers (they spill: measured)
-    if (t == 2 && has_c[1])
-      pipelined_step<false, true>(buf[0], cin[1], sp, sr, cur, ss, sl, ok);
-    else
-      pipelined_step<false, false>(buf[t & 1], cin[1], sp, sr, cur, ss, sl, ok);
+    asm("" : "+r"(cur));  // no values carried across steps in registers (they spill)
+    P dinv[6];
+    SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<false>(r, buf[t & 1], sp, sr, cur - ss, cur, dinv, ok);
   }
-  {
-    double* cur = store + (ns - 1) * ss;
-    SOA_UNROLL for (int r = 0; r < 6; ++r) spike_row<false, false>(r, cin[1], cur - ss, cur, sl);
+  // the spike: C_in enters at step 0 or 1
+  if (has_c[0])
+    spike_step<true, true>(cin[0], store, store, sl);
+  else
+    spike_step<true, false>(cin[0], store, store, sl);
+  if (has_c[1])
+    spike_step<false, true>(cin[1], store, store + ss, sl);
+  else
+    spike_step<false, false>(cin[1], store, store + ss, sl);
+  for (int t = 2; t < ns; ++t) {
+    double* cur = store + t * ss;
+    asm("" : "+r"(cur));
+    spike_step<false, false>(cin[1], cur - ss, cur, sl);
   }
   // the right separator: W_r = K_{r,last} L^{-T}, G_r = W_r D^{-1}, its Schur term G_r W_r^T,
   // and the fill to the left one, -H_last W_r^T = -V_last G_r^T

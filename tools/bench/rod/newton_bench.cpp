@@ -128,8 +128,8 @@ BENCHMARK(BM_NewtonIteration)
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Assemble)->ArgsProduct({{1000}, {kPaper, kMid}})->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FactorSolve)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Factor)->Arg(1000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Solve)->Arg(1000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Factor)->Arg(200)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Solve)->Arg(200)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Resolve)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
 
 }  // namespace
