@@ -181,6 +181,9 @@ struct StepIn {
 struct Lanes {
   const double* dbase[W];  // diag block of step t at dbase[j] + t * bs (t >= pad_j)
   const double* kbase[W];  // off block of step t at kbase[j] + t * bs (t > pad_j)
+  const double* diag;
+  const double* off;
+  long o[W];  // dbase[j] - diag = kbase[j] + bs - off
   int pad[W];
   long bs;
 };
@@ -188,11 +191,12 @@ struct Lanes {
 SOA_INL void gather_step(const Lanes& ln, int t, StepIn& s) {
   const double* dp[W];
   const double* kp[W];
-  if (t >= 2) {  // every lane past its padding (pad is 0 or 1)
-    const long o = t * ln.bs;
+  if (t >= 2) {  // every lane past its padding (pad is 0 or 1): two bases, W lane offsets
+    const double* d = ln.diag + t * ln.bs;
+    const double* k = ln.off + (t - 1) * ln.bs;
     for (int j = 0; j < W; ++j) {
-      dp[j] = ln.dbase[j] + o;
-      kp[j] = ln.kbase[j] + o;
+      dp[j] = d + ln.o[j];
+      kp[j] = k + ln.o[j];
     }
   } else {
     for (int j = 0; j < W; ++j) {
@@ -338,9 +342,12 @@ SOA_INL void spike_step(const double* cin, const double* prv, double* cur, P* sl
 SOA_INL Lanes lanes_of(const TriViews& v) {
   Lanes ln;
   ln.bs = v.blk_stride;
+  ln.diag = v.diag;
+  ln.off = v.off;
   for (int j = 0; j < W; ++j) {
     ln.pad[j] = v.steps - v.len[j];
     const long g0 = v.first[j] - ln.pad[j];  // block of step 0 (may be a padding position)
+    ln.o[j] = g0 * ln.bs;
     ln.dbase[j] = v.diag + g0 * ln.bs;
     ln.kbase[j] = v.off + (g0 - 1) * ln.bs;
   }
@@ -376,23 +383,23 @@ bool tri_factor(const TriViews& v, TriSep& sep) {
     }
     gather36<false>(cp, cin[t]);
   }
-  // double-buffered: step t + 1 is gathered before step t is computed (its loads run ahead)
-  StepIn buf[2];
-  gather_step(ln, 0, buf[0]);
-  gather_step(ln, 1, buf[1]);
-  // two passes over the steps, each loop small enough for the decoded-uop cache (one loop of
-  // both was ~12.6 KB of AVX-512 code per step and ran at the legacy decoders' 16 bytes per
-  // cycle, measured in docs/rod.md): the main chain, then the spike from the stored factor
+  // two passes over the steps: the main chain (the pivots' serial chain), then the spike from
+  // the stored factor (its own chain through V is short; the pass is FMA-bound). Step t + 1's
+  // inputs are gathered at the end of step t into the one buffer: its stores then follow the
+  // step's loads of it (a second buffer 4.5 KB away measured ~4 % slower: 4K aliasing)
+  StepIn buf;
+  gather_step(ln, 0, buf);
   {
     P dinv[6];
-    SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<true>(r, buf[0], sp0, sr0, store, store, dinv, ok);
+    SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<true>(r, buf, sp0, sr0, store, store, dinv, ok);
   }
+  gather_step(ln, 1, buf);
   for (int t = 1; t < ns; ++t) {
-    if (t + 1 < ns) gather_step(ln, t + 1, buf[(t + 1) & 1]);
     double* cur = store + t * ss;
     asm("" : "+r"(cur));  // no values carried across steps in registers (they spill)
     P dinv[6];
-    SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<false>(r, buf[t & 1], sp, sr, cur - ss, cur, dinv, ok);
+    SOA_UNROLL for (int r = 0; r < 6; ++r) main_row<false>(r, buf, sp, sr, cur - ss, cur, dinv, ok);
+    if (t + 1 < ns) gather_step(ln, t + 1, buf);
   }
   // the spike: C_in enters at step 0 or 1
   if (has_c[0])
