@@ -489,14 +489,7 @@ void tri_forward(const TriViews& v, const double* b, double* x, int vs, double (
   alignas(64) double sink[8];
   P zp[6], acc[6];
   SOA_UNROLL for (int i = 0; i < 6; ++i) zp[i] = acc[i] = P{};
-  for (int t = 0; t < ns; ++t) {
-    const double* src[W];
-    double* dst[W];
-    for (int j = 0; j < W; ++j) {
-      const bool real = t >= vl.pad[j];
-      src[j] = real ? b + vl.base[j] + static_cast<long>(t) * vs : kZero8;
-      dst[j] = real ? x + vl.base[j] + static_cast<long>(t) * vs : sink;
-    }
+  const auto step = [&](int t, const double* const* src, double* const* dst) {
     P r[6];
     load6(src, r);
     const double* f = store + t * ss;
@@ -508,6 +501,29 @@ void tri_forward(const TriViews& v, const double* b, double* x, int vs, double (
     SOA_UNROLL for (int i = 0; i < 6; ++i) SOA_UNROLL for (int k = 0; k < 6; ++k) acc[i] += ldp(f, kV + 6 * i + k) * y[k];
     store6(dst, r);
     SOA_UNROLL for (int i = 0; i < 6; ++i) zp[i] = r[i];
+  };
+  // step 0 (padding: zeros in, the result to a sink), then every lane real
+  {
+    const double* src[W];
+    double* dst[W];
+    for (int j = 0; j < W; ++j) {
+      src[j] = vl.pad[j] == 0 ? b + vl.base[j] : kZero8;
+      dst[j] = vl.pad[j] == 0 ? x + vl.base[j] : sink;
+    }
+    step(0, src, dst);
+  }
+  const double* src[W];
+  double* dst[W];
+  for (int j = 0; j < W; ++j) {
+    src[j] = b + vl.base[j] + vs;
+    dst[j] = x + vl.base[j] + vs;
+  }
+  for (int t = 1; t < ns; ++t) {
+    step(t, src, dst);
+    for (int j = 0; j < W; ++j) {
+      src[j] += vs;
+      dst[j] += vs;
+    }
   }
   P accr[6];
   const double* gr = store + ns * ss;
@@ -545,31 +561,35 @@ void tri_backward(const TriViews& v, double* x, int vs) {
     xl[i] = ldp(in[0], i);
     xn[i] = ldp(in[1], i);
   }
-  alignas(64) double sink[8];
-  const double* gn = store + ns * ss;
-  for (int t = ns - 1; t >= 0; --t) {
-    const double* src[W];
-    double* dst[W];
-    for (int j = 0; j < W; ++j) {
-      const bool real = t >= vl.pad[j];
-      dst[j] = real ? x + vl.base[j] + static_cast<long>(t) * vs : sink;
-      src[j] = real ? dst[j] : kZero8;
-    }
+  alignas(64) double sink[8] = {};
+  // the serial chain runs through xn: the sums take x_{t+1}'s entries in the order its back
+  // substitution made them (x_0 last), and each back-substitution sum its newest entry last,
+  // so one step's chain is 6 FMAs
+  const auto step = [&](int t, double* const* dst) {
     const double* f = store + t * ss;
+    const double* gn = t + 1 < ns ? f + ss + kG * W : store + ns * ss;
     P z[6];
-    load6(src, z);
+    load6(dst, z);
     // x_t = D^{-1} (z - V_t^T x_left) - G_{t+1}^T x_{t+1}, then L_t^T x_t = that
     SOA_UNROLL for (int k = 0; k < 6; ++k) SOA_UNROLL for (int i = 0; i < 6; ++i) z[k] -= ldp(f, kV + 6 * i + k) * xl[i];
     P r[6];
     SOA_UNROLL for (int k = 0; k < 6; ++k) {
       r[k] = z[k] * ldp(f, kD + k);
-      SOA_UNROLL for (int i = 0; i < 6; ++i) r[k] -= ldp(gn, 6 * i + k) * xn[i];
+      SOA_UNROLL for (int i = 5; i >= 0; --i) r[k] -= ldp(gn, 6 * i + k) * xn[i];
     }
-    SOA_UNROLL for (int i = 4; i >= 0; --i) SOA_UNROLL for (int k = i + 1; k < 6; ++k) r[i] -= ldp(f, kL + li(k, i)) * r[k];
+    SOA_UNROLL for (int i = 4; i >= 0; --i) SOA_UNROLL for (int k = 5; k > i; --k) r[i] -= ldp(f, kL + li(k, i)) * r[k];
     store6(dst, r);
     SOA_UNROLL for (int i = 0; i < 6; ++i) xn[i] = r[i];
-    gn = f + kG * W;
+  };
+  // steps 1 .. ns - 1 have a real block in every lane (padding is at step 0 only)
+  double* dst[W];
+  for (int j = 0; j < W; ++j) dst[j] = x + vl.base[j] + static_cast<long>(ns - 1) * vs;
+  for (int t = ns - 1; t >= 1; --t) {
+    step(t, dst);
+    for (int j = 0; j < W; ++j) dst[j] -= vs;
   }
+  for (int j = 0; j < W; ++j) dst[j] = vl.pad[j] == 0 ? x + vl.base[j] : sink;
+  step(0, dst);
 }
 
 }  // namespace cathlab::rod::soa::CATHLAB_SOA_NS
