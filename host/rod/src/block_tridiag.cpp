@@ -148,7 +148,8 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   // separators last (a short chain of their Schur complements, here). A segment's first block
   // couples to its left separator, so the elimination carries that coupling along (the spike,
   // C_{t+1} = -H_t W_{t+1}^T): ~1 000 flops per block instead of ~470, in 4 / 8 lanes. Still a
-  // symmetric permutation of K: every pivot positive exactly when K is SPD, as before.
+  // symmetric permutation of K: every pivot positive exactly when K is SPD, as before. The
+  // lanes' factor is 93 packs per step (L, 1/D, G, V = H D; tridiag_soa_impl.inc, round 2).
   lu_active = false;
   twist = -1;
   part_lanes = 0;

@@ -11,9 +11,10 @@
 // buffer, and the factor keeps V instead of H (the solve multiplies by D^{-1} itself). The
 // LDL^T of S_t is up-looking (row r of L and D_r as soon as row r of S_t is complete), so the
 // S update and the factorisation share one pass over the rows. All loops have constant trip
-// counts and are unrolled: every address is a per-step base pointer plus a constant. The
-// inputs of step t + 1 are gathered while step t computes, by vector loads and in-register
-// transposes only (36 = 4 * 8 + 4: the last four numbers by 256-bit loads and a 4 x 8 transpose).
+// counts and are unrolled: every address is a per-step base pointer plus a constant. Two passes
+// over the steps: the main chain (S_t, its LDL^T, G_t; the next step's inputs gathered at the
+// end of each step by vector loads and in-register transposes only, 36 = 4 * 8 + 4), then the
+// spike from the stored factor (AVX-512: two rows at a time, each number read once for two FMAs).
 #include "tridiag_soa.hpp"
 
 namespace cathlab::rod::soa::CATHLAB_SOA_NS {
