@@ -68,9 +68,15 @@ SOA_INL void transpose4x2(const P* u, P* c) {
 // [4 numbers at lo | 4 numbers at hi]: a 256-bit load and an insert from memory (ports 0 / 5,
 // where a two-register shuffle takes port 5, which the transposes' other shuffles already load)
 SOA_INL P concat4(const double* lo, const double* hi) {
+#if defined(__clang__)
+  // clang matches the shuffle to the insert itself (and has not GCC's builtins below)
+  return __builtin_shufflevector(ld4(lo), ld4(hi), 0, 1, 2, 3, 4, 5, 6, 7);
+#else
+  // GCC 12 makes the two-register vshuff64x2 of a separate load of the shuffle
   P undef;
   __asm__("" : "=v"(undef));
   return __builtin_ia32_insertf64x4_mask(__builtin_ia32_pd512_256pd(ld4(lo)), ld4(hi), 1, undef, static_cast<unsigned char>(0xff));
+#endif
 }
 // numbers i0 .. i0 + 3 of 8 lanes' rows into 4 packs
 SOA_INL void gather4(const double* const* src, int i0, P* c) {
