@@ -164,7 +164,7 @@ TEST(BlockTridiag, AllLengthsAndIndefiniteAnywhere) {
 
 // the partitioned order (segments in SIMD lanes, separators last) on every chain length that
 // gives each segment layout of 4 and 8 lanes (equal segments, one longer, all but one longer):
-// solves like the dense matrix, with shifts, in place, and refuses an indefinite block wherever
+// solves like the dense matrix, with shifts, in place and from a copy, and refuses an indefinite block wherever
 // it sits (segment interiors, the identity-padded short segments' first blocks, separators) and
 // a matrix whose blocks are all SPD but whose coupling across one pair of blocks is not
 TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
@@ -198,6 +198,11 @@ TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
       std::vector<Vec6> z = b;
       k.solve(lo, hi, z, z);
       for (int i = lo; i <= hi; ++i) EXPECT_EQ(z[i], x[i]) << what;
+      // a copy of the factored matrix solves the same (its storage may sit at another alignment)
+      const BlockTridiag kc = k;
+      std::vector<Vec6> y(n + 1, Vec6::Zero());
+      kc.solve(lo, hi, b, y);
+      for (int i = lo; i <= hi; ++i) EXPECT_EQ(y[i], x[i]) << what << " (copy)";
       for (int bad = lo; bad <= hi; ++bad) {
         BlockTridiag kb = k;
         kb.diag[bad](4, 4) = -50.0;

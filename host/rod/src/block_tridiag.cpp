@@ -117,10 +117,7 @@ soa::TriViews tri_views(const BlockTridiag& t, double sp, double sr) {
     v.first[j] = t.part_first[j];
     v.len[j] = t.part_len[j];
   }
-  // written by factor only; on a 64-byte boundary: every pack of the factor is one aligned
-  // vector access, none split across cache lines (std::vector gives 16-byte alignment)
-  const auto a = reinterpret_cast<std::uintptr_t>(t.part_store.data());
-  v.store = const_cast<double*>(t.part_store.data()) + ((64 - a % 64) % 64) / sizeof(double);
+  v.store = const_cast<double*>(t.part_store.data()) + t.part_offset;  // written by factor only
   return v;
 }
 
@@ -168,6 +165,11 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
       }
       part_lanes = nl;
       part_kernel = kern;
+      // on a 64-byte boundary: every pack of the factor one aligned vector access, none split
+      // across cache lines (std::vector gives 16 bytes); kept, so that a copy solves from the
+      // same place
+      const auto a = reinterpret_cast<std::uintptr_t>(part_store.data());
+      part_offset = static_cast<int>(((64 - a % 64) % 64) / sizeof(double));
       soa::TriSep sep;
       const soa::TriViews v = tri_views(*this, shift_pos, shift_rot);
       const bool seg_ok = fns.factor(v, sep);

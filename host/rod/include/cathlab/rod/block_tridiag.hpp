@@ -36,6 +36,7 @@ struct BlockTridiag {
   int part_steps = 0;
   int part_first[8] = {}, part_len[8] = {};
   std::vector<double> part_store;
+  int part_offset = 0;  // the factor starts at part_store[part_offset] (a cache line at factor())
 
   void resize(int n);
   int size() const { return static_cast<int>(diag.size()); }
