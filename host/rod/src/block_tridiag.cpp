@@ -3,6 +3,7 @@
 
 #include <Eigen/Cholesky>
 #include <cmath>
+#include <cstdint>
 
 #include "element.hpp"
 #include "tridiag_soa.hpp"
@@ -17,8 +18,9 @@ void BlockTridiag::resize(int n) {
   linv.assign(n, Vec6::Zero());
   rot_extra.assign(n, Mat3::Zero());
   lu.assign(n, Eigen::PartialPivLU<Mat6>(Mat6::Identity()));
-  // (steps * 114 + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8
-  part_store.assign(114 * static_cast<std::size_t>(n) + 114 * 8 + 36 * 8, 0.0);
+  // (steps * kTriStep + 36) * lanes doubles, steps <= n / lanes + 1, lanes <= 8, and 8 more
+  // to start it on a cache line (tri_views)
+  part_store.assign(soa::kTriStep * static_cast<std::size_t>(n) + soa::kTriStep * 8 + 36 * 8 + 8, 0.0);
   part_lanes = 0;
 }
 
@@ -115,7 +117,7 @@ soa::TriViews tri_views(const BlockTridiag& t, double sp, double sr) {
     v.first[j] = t.part_first[j];
     v.len[j] = t.part_len[j];
   }
-  v.store = const_cast<double*>(t.part_store.data());  // written by factor only
+  v.store = const_cast<double*>(t.part_store.data()) + t.part_offset;  // written by factor only
   return v;
 }
 
@@ -143,7 +145,8 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   // separators last (a short chain of their Schur complements, here). A segment's first block
   // couples to its left separator, so the elimination carries that coupling along (the spike,
   // C_{t+1} = -H_t W_{t+1}^T): ~1 000 flops per block instead of ~470, in 4 / 8 lanes. Still a
-  // symmetric permutation of K: every pivot positive exactly when K is SPD, as before.
+  // symmetric permutation of K: every pivot positive exactly when K is SPD, as before. The
+  // lanes' factor is 93 packs per step (L, 1/D, G, V = H D; tridiag_soa_impl.inc, round 2).
   lu_active = false;
   twist = -1;
   part_lanes = 0;
@@ -152,7 +155,7 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   if (const int kern = detail::active_packed_kernel(); kern >= 2) {
     const TriFns fns = tri_fns(kern);
     const int nb = hi - lo + 1, nl = fns.lanes;
-    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= 114L * size() + 114 * 8 + 36 * 8) {
+    if (nb >= kPartitionMin * nl && static_cast<long>(part_store.size()) >= long{soa::kTriStep} * size() + soa::kTriStep * 8 + 36 * 8 + 8) {
       const int interior = nb - (nl - 1), base = interior / nl, extra = interior % nl;
       part_steps = base + (extra > 0 ? 1 : 0);
       for (int j = 0, at = lo; j < nl; ++j) {
@@ -162,6 +165,11 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
       }
       part_lanes = nl;
       part_kernel = kern;
+      // on a 64-byte boundary: every pack of the factor one aligned vector access, none split
+      // across cache lines (std::vector gives 16 bytes); kept, so that a copy solves from the
+      // same place
+      const auto a = reinterpret_cast<std::uintptr_t>(part_store.data());
+      part_offset = static_cast<int>(((64 - a % 64) % 64) / sizeof(double));
       soa::TriSep sep;
       const soa::TriViews v = tri_views(*this, shift_pos, shift_rot);
       const bool seg_ok = fns.factor(v, sep);
