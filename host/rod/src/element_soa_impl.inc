@@ -199,33 +199,6 @@ SOA_INL void transpose(const P* r, P* c) {
 #endif
 }
 
-// lanes moved up by one, lane 0 from `in`: (in, x[0], .., x[W-2])
-SOA_INL P shift_in(P x, double in) {
-#if CATHLAB_SOA_W == 4
-  return __builtin_shufflevector(x, splat(in), 4, 0, 1, 2);
-#elif CATHLAB_SOA_W == 8
-  return __builtin_shufflevector(x, splat(in), 8, 0, 1, 2, 3, 4, 5, 6);
-#else
-  P r;
-  r[0] = in;
-  for (int j = 1; j < W; ++j) r[j] = x[j - 1];
-  return r;
-#endif
-}
-
-// 36 packs (one 6x6 block per lane, column-major entry order) to the blocks of elements
-// e0 .. e0 + W - 1: whole tiles of W entries transposed in registers and stored as vectors
-SOA_INL void store36(const P* m, double* base, int stride, int e0) {
-  constexpr int tiles = 36 / W;
-  for (int tl = 0; tl < tiles; ++tl) {
-    P c[W];
-    transpose(m + tl * W, c);
-    for (int j = 0; j < W; ++j) st(base + static_cast<long>(e0 + j) * stride + tl * W, c[j]);
-  }
-  for (int i = tiles * W; i < 36; ++i)
-    for (int j = 0; j < W; ++j) base[static_cast<long>(e0 + j) * stride + i] = m[i][j];
-}
-
 // stiffness pattern of ElementProps::k: diagonal k11 = diag(kd1), k22 = diag(kd2), K(1,5), K(2,4)
 struct Kpat {
   V3 kd1, kd2;
@@ -445,32 +418,149 @@ SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
   k1 = ld(o[10]);
 }
 
-// per-lane outputs: the element's energy, strain, gradient and the 6 distinct 3x3 blocks
-enum : int {
-  oE = 0, oS = 1, oGw = 7, oGal = 10, oGx = 13,  // grad_a = (-Gw, Gal), grad_b = (Gw, Gx) (world)
-  oHww = 16, oHaa = 22, oHbb = 28,               // symmetric: 00 01 02 11 12 22
-  oHwa = 34, oHwb = 43, oHab = 52,               // row-major
-  kNout = 61
+// compile-time index packs (no <utility> here, see the design note)
+template <class T, T... I>
+struct Seq {};
+#if defined(__clang__)
+template <int N>
+using MakeInts = __make_integer_seq<Seq, int, N>;
+#else
+template <int N>
+using MakeInts = Seq<int, __integer_pack(N)...>;
+#endif
+// the outputs of a block of W elements as packs, all formed in registers and stored once:
+// lane j of diag / grad is node e0 + j (h_bb and grad_b of element e0 + j - 1 from the lane
+// below, lane 0 from the previous block's lane W - 1: the carry)
+typedef double P4 __attribute__((vector_size(32)));
+typedef double P2 __attribute__((vector_size(16)));
+SOA_INL void st4(double* p, P4 v) { __builtin_memcpy(p, &v, sizeof v); }
+SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+
+// (prev[W-1], cur[0], .., cur[W-2]): the lane below, lane 0 from the previous block
+SOA_INL P lane_below(P cur, P prev) {
+#if CATHLAB_SOA_W == 4
+  return __builtin_shufflevector(cur, prev, 7, 0, 1, 2);
+#elif CATHLAB_SOA_W == 8
+  return __builtin_shufflevector(cur, prev, 15, 0, 1, 2, 3, 4, 5, 6);
+#else
+  P r;
+  r[0] = prev[W - 1];
+  for (int j = 1; j < W; ++j) r[j] = cur[j - 1];
+  return r;
+#endif
+}
+
+// N entries of every lane, r[i] = entry i of the W lanes, to dst + j * stride + i (lane j):
+// the first rounds of the W x W transpose in registers, the last one done by the stores
+// (half-width stores of each half instead of a third round of full-width shuffles)
+template <int N>
+SOA_INL void put_lanes(const P* r, double* dst, long stride) {
+#if CATHLAB_SOA_W == 4
+  static_assert(N == 6 || N == 4 || N == 2);
+  if constexpr (N == 6) {
+    put_lanes<4>(r, dst, stride);
+    put_lanes<2>(r + 4, dst + 4, stride);
+    return;
+  }
+  const P t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6), t1 = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7);
+  if constexpr (N == 4) {
+    const P t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6), t3 = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
+    // lane 0 = (t0.lo, t2.lo), 1 = (t1.lo, t3.lo), 2 = (t0.hi, t2.hi), 3 = (t1.hi, t3.hi)
+    st2(dst, __builtin_shufflevector(t0, t0, 0, 1));
+    st2(dst + 2, __builtin_shufflevector(t2, t2, 0, 1));
+    st2(dst + stride, __builtin_shufflevector(t1, t1, 0, 1));
+    st2(dst + stride + 2, __builtin_shufflevector(t3, t3, 0, 1));
+    st2(dst + 2 * stride, __builtin_shufflevector(t0, t0, 2, 3));
+    st2(dst + 2 * stride + 2, __builtin_shufflevector(t2, t2, 2, 3));
+    st2(dst + 3 * stride, __builtin_shufflevector(t1, t1, 2, 3));
+    st2(dst + 3 * stride + 2, __builtin_shufflevector(t3, t3, 2, 3));
+  } else {
+    st2(dst, __builtin_shufflevector(t0, t0, 0, 1));
+    st2(dst + stride, __builtin_shufflevector(t1, t1, 0, 1));
+    st2(dst + 2 * stride, __builtin_shufflevector(t0, t0, 2, 3));
+    st2(dst + 3 * stride, __builtin_shufflevector(t1, t1, 2, 3));
+  }
+#elif CATHLAB_SOA_W == 8
+  static_assert(N == 8 || N == 6 || N == 4);
+  // round 1: a[2p + e] = entries 2p, 2p + 1 interleaved (lanes e, e + 2, ..); round 2:
+  // b[m] = entries 0..3 of lane m (low half) and of lane m + 4 (high half), b[4 + m] entries 4..7
+  P a[8], b[8];
+  constexpr int np = (N + 1) / 2;
+  for (int p = 0; p < np; ++p) {
+    a[2 * p] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    a[2 * p + 1] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  for (int q = 0; q < (N > 4 ? 2 : 1); ++q)
+    for (int e = 0; e < 2; ++e) {
+      const P lo = a[4 * q + e], hi = (4 * q + 2 + e < 2 * np) ? a[4 * q + 2 + e] : lo;
+      b[4 * q + e] = __builtin_shufflevector(lo, hi, 0, 1, 8, 9, 4, 5, 12, 13);
+      b[4 * q + 2 + e] = __builtin_shufflevector(lo, hi, 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  for (int m = 0; m < 4; ++m) {
+    double* d0 = dst + m * stride;
+    double* d1 = dst + (m + 4) * stride;
+    st4(d0, __builtin_shufflevector(b[m], b[m], 0, 1, 2, 3));
+    st4(d1, __builtin_shufflevector(b[m], b[m], 4, 5, 6, 7));
+    if constexpr (N == 8) {
+      st4(d0 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 0, 1, 2, 3));
+      st4(d1 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 4, 5, 6, 7));
+    } else if constexpr (N == 6) {
+      st2(d0 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 0, 1));
+      st2(d1 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 4, 5));
+    }
+  }
+#else
+  for (int j = 0; j < W; ++j)
+    for (int i = 0; i < N; ++i) dst[j * stride + i] = r[i][j];
+#endif
+}
+
+// compile-time indices for the 36 entries of a 6x6 block (entries formed as they are stored)
+template <int I>
+struct Ic {
+  static constexpr int v = I;
+};
+// entries T0 .. T0 + N - 1 of f (column-major 6x6) to the W lanes' blocks at dst + j * stride
+template <int T0, int N, class F, int... I>
+SOA_INL void put_tile(const F& f, double* dst, long stride, Seq<int, I...>) {
+  const P r[] = {f(Ic<T0 + I>{})...};
+  put_lanes<N>(r, dst + T0, stride);
+}
+template <class F>
+SOA_INL void put_block(const F& f, double* dst, long stride) {
+  if constexpr (W == 4) {
+    put_tile<0, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<4, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<8, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<12, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<16, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<20, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<24, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<28, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<32, 4>(f, dst, stride, MakeInts<4>{});
+  } else {
+    put_tile<0, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<8, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<16, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<24, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<32, 4>(f, dst, stride, MakeInts<4>{});
+  }
+}
+// the same entries to a lane-major buffer (partial blocks, and ISAs without the transposes)
+template <class F, int... I>
+SOA_INL void put_buf(const F& f, double (*o)[W], Seq<int, I...>) {
+  (st(o[I], f(Ic<I>{})), ...);
+}
+
+// element e0 - 1's h_bb parts and grad_b as the previous block's packs (lane W - 1): diag[e]
+// and grad[e] are stored once, as h_bb(e-1) + h_aa(e), the sums assemble made when it
+// assigned and then added in memory
+struct Carry {
+  P hww[6], hbb[6];  // symmetric, upper triangle row by row
+  P mux[9];          // row-major
+  P gw[3], gx[3];
 };
 constexpr int kSymIdx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
-
-SOA_INL void st_sym(double (*o)[W], int at, const M3& m) {
-  st(o[at + 0], m.m[0][0]);
-  st(o[at + 1], m.m[0][1]);
-  st(o[at + 2], m.m[0][2]);
-  st(o[at + 3], m.m[1][1]);
-  st(o[at + 4], m.m[1][2]);
-  st(o[at + 5], m.m[2][2]);
-}
-SOA_INL void st33(double (*o)[W], int at, const M3& m) { SOA_FOR3(r) SOA_FOR3(c) st(o[at + 3 * r + c], m.m[r][c]); }
-SOA_INL void st3(double (*o)[W], int at, const V3& v) { SOA_FOR3(i) st(o[at + i], v.v[i]); }
-
-// element e-1's h_bb and grad_b, not yet written: diag[e] and grad[e] are stored once, as
-// (h_bb(e-1) + h_aa(e)), the sums assemble made when it assigned and then added in memory
-struct Carry {
-  double hbb[36];
-  double gb[6];
-};
 
 template <bool kMid, bool kHess>
 SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
@@ -558,101 +648,97 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
     }
   }
 
-  alignas(64) double o[kNout][W];
+  const P energy = 0.5 * (y.v[0] * fy.v[0] + y.v[1] * fy.v[1] + y.v[2] * fy.v[2] + w.v[0] * fw.v[0] +
+                          w.v[1] * fw.v[1] + w.v[2] * fw.v[2]);
+  const bool full = kTransposes && b.nlane == W;
+  const long e0 = b.e[0];
+  alignas(64) double o[13][W];  // partial block: energy, strain, node gradient by lane
   {
-    const P energy = 0.5 * (y.v[0] * fy.v[0] + y.v[1] * fy.v[1] + y.v[2] * fy.v[2] + w.v[0] * fw.v[0] +
-                            w.v[1] * fw.v[1] + w.v[2] * fw.v[2]);
-    st(o[oE], energy);
-    st3(o, oS, y);
-    st3(o, oS + 3, w);
-  }
-  // layer 1 in world: g_w = gu, g_alpha = gu x u - gx, g_beta = gx
-  const V3 guw = mv(A, gu), gxw = mv(A, gx);
-  st3(o, oGw, guw);
-  st3(o, oGal, mv(A, cross(gu, u) - gx));
-  st3(o, oGx, gxw);
-  if constexpr (kHess) {
-    const M3 Mux = mult(mul(A, mux), A);
-    const M3 Mxx = mult(mul(A, mxx), A);
-    const V3 uw = mv(A, u);
-    const M3 Q = mul_hat(Muu, uw);      // Muu U
-    const M3 Pm = -1.0 * hat_mul(uw, Mux);  // U^T Mux
-    const M3 Hwa = Q - Mux - hat(guw);
-    M3 Haa = sym(-1.0 * hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
-    add_diag(Haa, -dot(gu, u));
-    const M3 Hab = Pm - Mxx + 0.5 * hat(gxw);
-    if (kTransposes && b.nlane == W) {
-      // whole block: the three 6x6 blocks per lane built as packs, diag[e] = h_bb(e-1) + h_aa(e)
-      // with h_bb(e-1) from the lane below (lane 0: the carry), transposed to the elements
-      const M3 Hbb = sym(Mxx);
-      P am[36], om[36], bm[36], dm[36];
-      SOA_FOR3(c) SOA_FOR3(rr) {
-        const int lo3 = rr < c ? rr : c, hi3 = rr < c ? c : rr;  // symmetric blocks: upper triangle
-        const P hww = Muu.m[lo3][hi3];
-        am[rr + 6 * c] = hww;
-        am[rr + 6 * (c + 3)] = -Hwa.m[rr][c];
-        am[rr + 3 + 6 * c] = -Hwa.m[c][rr];
-        am[rr + 3 + 6 * (c + 3)] = Haa.m[lo3][hi3];
-        om[rr + 6 * c] = -hww;
-        om[rr + 6 * (c + 3)] = -Mux.m[rr][c];
-        om[rr + 3 + 6 * c] = Hwa.m[c][rr];
-        om[rr + 3 + 6 * (c + 3)] = Hab.m[rr][c];
-        bm[rr + 6 * c] = hww;
-        bm[rr + 6 * (c + 3)] = Mux.m[rr][c];
-        bm[rr + 3 + 6 * c] = Mux.m[c][rr];
-        bm[rr + 3 + 6 * (c + 3)] = Hbb.m[lo3][hi3];
-      }
-      for (int i = 0; i < 36; ++i) {
-        dm[i] = shift_in(bm[i], cy.hbb[i]) + am[i];
-        cy.hbb[i] = bm[i][W - 1];
-      }
-      store36(dm, vw.diag, vw.blk_stride, b.e[0]);
-      store36(om, vw.off, vw.blk_stride, b.e[0]);
-    } else {
-      st_sym(o, oHww, Muu);
-      st_sym(o, oHaa, Haa);
-      st_sym(o, oHbb, sym(Mxx));
-      st33(o, oHwa, Hwa);
-      st33(o, oHwb, Mux);
-      st33(o, oHab, Hab);
-    }
-  }
-
-  // scatter in element order (the sums of element_eval + assemble)
-  double esum = 0.0;
-  for (int j = 0; j < b.nlane; ++j) {
-    const int e = b.e[j];
-    esum += o[oE][j];
-    vw.energy[e] = o[oE][j];
-    double* sv = vw.strain + static_cast<long>(e) * vw.vec_stride;
-    for (int i = 0; i < 6; ++i) sv[i] = o[oS + i][j];
-    double* ga = vw.grad + static_cast<long>(e) * vw.vec_stride;
+    // layer 1 in world: g_w = gu, g_alpha = gu x u - gx, g_beta = gx; node e0 + j's gradient
+    // is grad_b(e0 + j - 1) + grad_a(e0 + j), grad_a = (-g_w, g_alpha), grad_b = (g_w, g_beta)
+    const V3 guw = mv(A, gu), gxw = mv(A, gx);
+    const V3 gal = mv(A, cross(gu, u) - gx);
+    P g[6];
     SOA_FOR3(i) {
-      ga[i] = cy.gb[i] - o[oGw + i][j];
-      ga[i + 3] = cy.gb[i + 3] + o[oGal + i][j];
-      cy.gb[i] = o[oGw + i][j];
-      cy.gb[i + 3] = o[oGx + i][j];
+      g[i] = lane_below(guw.v[i], cy.gw[i]) - guw.v[i];
+      g[i + 3] = lane_below(gxw.v[i], cy.gx[i]) + gal.v[i];
     }
-    if (kHess && !(kTransposes && b.nlane == W)) {
-      double* da = vw.diag + static_cast<long>(e) * vw.blk_stride;
-      double* of = vw.off + static_cast<long>(e) * vw.blk_stride;
-      SOA_FOR3(c) SOA_FOR3(rr) {
-        const double hww = o[oHww + kSymIdx[rr][c]][j];
-        const double hwa = o[oHwa + 3 * rr + c][j], hwa_t = o[oHwa + 3 * c + rr][j];
-        const double hwb = o[oHwb + 3 * rr + c][j], hwb_t = o[oHwb + 3 * c + rr][j];
-        da[rr + 6 * c] = cy.hbb[rr + 6 * c] + hww;
-        da[rr + 6 * (c + 3)] = cy.hbb[rr + 6 * (c + 3)] - hwa;
-        da[rr + 3 + 6 * c] = cy.hbb[rr + 3 + 6 * c] - hwa_t;
-        da[rr + 3 + 6 * (c + 3)] = cy.hbb[rr + 3 + 6 * (c + 3)] + o[oHaa + kSymIdx[rr][c]][j];
-        of[rr + 6 * c] = -hww;
-        of[rr + 6 * (c + 3)] = -hwb;
-        of[rr + 3 + 6 * c] = hwa_t;
-        of[rr + 3 + 6 * (c + 3)] = o[oHab + 3 * rr + c][j];
-        cy.hbb[rr + 6 * c] = hww;
-        cy.hbb[rr + 6 * (c + 3)] = hwb;
-        cy.hbb[rr + 3 + 6 * c] = hwb_t;
-        cy.hbb[rr + 3 + 6 * (c + 3)] = o[oHbb + kSymIdx[rr][c]][j];
+    const P s[6] = {y.v[0], y.v[1], y.v[2], w.v[0], w.v[1], w.v[2]};
+    if (full) {
+      st(vw.energy + e0, energy);
+      put_lanes<6>(s, vw.strain + e0 * vw.vec_stride, vw.vec_stride);
+      put_lanes<6>(g, vw.grad + e0 * vw.vec_stride, vw.vec_stride);
+    } else {
+      st(o[0], energy);
+      for (int i = 0; i < 6; ++i) st(o[1 + i], s[i]), st(o[7 + i], g[i]);
+    }
+    SOA_FOR3(i) cy.gw[i] = guw.v[i], cy.gx[i] = gxw.v[i];
+    if constexpr (kHess) {
+      const M3 Mux = mult(mul(A, mux), A);
+      const M3 Mxx = mult(mul(A, mxx), A);
+      const V3 uw = mv(A, u);
+      const M3 Q = mul_hat(Muu, uw);          // Muu U
+      const M3 Pm = -1.0 * hat_mul(uw, Mux);  // U^T Mux
+      const M3 Hwa = Q - Mux - hat(guw);
+      M3 Haa = sym(-1.0 * hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
+      add_diag(Haa, -dot(gu, u));
+      const M3 Hab = Pm - Mxx + 0.5 * hat(gxw);
+      const M3 Hbb = sym(Mxx);
+      // entry i (column-major) of diag[e] = h_bb(e-1) + h_aa(e) and of off[e] = h_ab(e), with
+      // h_aa = [Hww -Hwa; -Hwa^T Haa], h_ab = [-Hww -Hwb; Hwa^T Hab], h_bb = [Hww Hwb; Hwb^T Hbb],
+      // Hww = Muu, Hwb = Mux; symmetric 3x3 blocks read from their upper triangle
+      auto dg = [&](auto ic) -> P {
+        constexpr int i = decltype(ic)::v, ri = i % 6, ci = i / 6;
+        constexpr int lo = ri < ci ? ri : ci, hi = ri < ci ? ci : ri;
+        if constexpr (hi < 3)
+          return lane_below(Muu.m[lo][hi], cy.hww[kSymIdx[lo][hi]]) + Muu.m[lo][hi];
+        else if constexpr (lo >= 3)
+          return lane_below(Hbb.m[lo - 3][hi - 3], cy.hbb[kSymIdx[lo - 3][hi - 3]]) + Haa.m[lo - 3][hi - 3];
+        else
+          return lane_below(Mux.m[lo][hi - 3], cy.mux[3 * lo + hi - 3]) - Hwa.m[lo][hi - 3];
+      };
+      auto of = [&](auto ic) -> P {
+        constexpr int i = decltype(ic)::v, ri = i % 6, ci = i / 6;
+        if constexpr (ri < 3 && ci < 3)
+          return -Muu.m[ri < ci ? ri : ci][ri < ci ? ci : ri];
+        else if constexpr (ri < 3)
+          return -Mux.m[ri][ci - 3];
+        else if constexpr (ci < 3)
+          return Hwa.m[ci][ri - 3];
+        else
+          return Hab.m[ri - 3][ci - 3];
+      };
+      if (full) {
+        put_block(dg, vw.diag + e0 * vw.blk_stride, vw.blk_stride);
+        put_block(of, vw.off + e0 * vw.blk_stride, vw.blk_stride);
+      } else {
+        alignas(64) double h[72][W];
+        put_buf(dg, h, MakeInts<36>{});
+        put_buf(of, h + 36, MakeInts<36>{});
+        for (int j = 0; j < b.nlane; ++j) {
+          double* da = vw.diag + static_cast<long>(b.e[j]) * vw.blk_stride;
+          double* of_ = vw.off + static_cast<long>(b.e[j]) * vw.blk_stride;
+          for (int i = 0; i < 36; ++i) da[i] = h[i][j], of_[i] = h[36 + i][j];
+        }
       }
+      SOA_FOR3(rr) SOA_FOR3(c) {
+        cy.mux[3 * rr + c] = Mux.m[rr][c];
+        if (rr <= c) cy.hww[kSymIdx[rr][c]] = Muu.m[rr][c], cy.hbb[kSymIdx[rr][c]] = Hbb.m[rr][c];
+      }
+    }
+  }
+  // energies summed in element order
+  double esum = 0.0;
+  if (full) {
+    for (int j = 0; j < W; ++j) esum += energy[j];
+  } else {
+    for (int j = 0; j < b.nlane; ++j) {
+      const long e = b.e[j];
+      esum += o[0][j];
+      vw.energy[e] = o[0][j];
+      double* sv = vw.strain + e * vw.vec_stride;
+      double* gv = vw.grad + e * vw.vec_stride;
+      for (int i = 0; i < 6; ++i) sv[i] = o[1 + i][j], gv[i] = o[7 + i][j];
     }
   }
   return esum;
@@ -710,13 +796,15 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
 
 double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
   double e = 0.0;
-  Carry cy;
-  const double* g0 = v.grad + static_cast<long>(lo) * v.vec_stride;
-  for (int i = 0; i < 6; ++i) cy.gb[i] = g0[i];
-  if (hessian) {
-    const double* d0 = v.diag + static_cast<long>(lo) * v.blk_stride;
-    for (int i = 0; i < 36; ++i) cy.hbb[i] = d0[i];
-  }
+  // the carry starts at zero and the caller's diag[lo], grad[lo] are added at the end
+  // (x + h there instead of h added to x: the same sums)
+  Carry cy{};
+  double g0[6], d0[36];
+  double* gl = v.grad + static_cast<long>(lo) * v.vec_stride;
+  double* dl = v.diag + static_cast<long>(lo) * v.blk_stride;
+  for (int i = 0; i < 6; ++i) g0[i] = gl[i];
+  if (hessian)
+    for (int i = 0; i < 36; ++i) d0[i] = dl[i];
   // double-buffered gather: block k + 1 is gathered before block k is computed, so that its
   // vector loads never wait on the gather's scalar stores (store forwarding cannot combine them)
   Block b[2];
@@ -729,11 +817,21 @@ double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
     else
       e += hessian ? element_block<false, true>(v, cur, cy) : element_block<false, false>(v, cur, cy);
   }
+  // node hi: grad_b and h_bb of element hi - 1 (lane W - 1 of the last block: a partial block
+  // repeats its last element in the lanes past the end)
   double* gh = v.grad + static_cast<long>(hi) * v.vec_stride;
-  for (int i = 0; i < 6; ++i) gh[i] = cy.gb[i];
+  SOA_FOR3(i) gh[i] = cy.gw[i][W - 1], gh[i + 3] = cy.gx[i][W - 1];
+  for (int i = 0; i < 6; ++i) gl[i] += g0[i];
   if (hessian) {
     double* dh = v.diag + static_cast<long>(hi) * v.blk_stride;
-    for (int i = 0; i < 36; ++i) dh[i] = cy.hbb[i];
+    SOA_FOR3(c) SOA_FOR3(rr) {
+      const int s = kSymIdx[rr][c];
+      dh[rr + 6 * c] = cy.hww[s][W - 1];
+      dh[rr + 6 * (c + 3)] = cy.mux[3 * rr + c][W - 1];
+      dh[rr + 3 + 6 * c] = cy.mux[3 * c + rr][W - 1];
+      dh[rr + 3 + 6 * (c + 3)] = cy.hbb[s][W - 1];
+    }
+    for (int i = 0; i < 36; ++i) dl[i] += d0[i];
   }
   return e;
 }
