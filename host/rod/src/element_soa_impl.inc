@@ -266,8 +266,8 @@ struct Rc {
   P c, c1, c2, s, s1, s2, b, b1, b2;
 };
 
-// per-lane input buffer layout
-enum : int { kPa = 0, kPb = 3, kMa = 6, kMb = 15, kFr = 24, kK = 33, kLen = 41, kNin = 42 };
+// per-lane input buffer layout (dp = p_b - p_a)
+enum : int { kDp = 0, kMa = 3, kMb = 12, kFr = 21, kK = 30, kLen = 38, kNin = 39 };
 
 struct Block {
   alignas(64) double in[kNin][W];
@@ -292,8 +292,84 @@ SOA_INL void gather33(const double* const* src, Block& b, int at) {
     for (int j = 0; j < W; ++j) b.in[at + 3 * (m % 3) + m / 3][j] = src[j][m];
 }
 
+// base[j * stride + off] of the W lanes (hardware gather where there is one)
+SOA_INL P gather_lanes(const double* base, int stride, int off) {
+#if CATHLAB_SOA_W == 8 && defined(__AVX512F__)
+  typedef int I8 __attribute__((vector_size(32)));
+  const I8 idx = I8{0, 1, 2, 3, 4, 5, 6, 7} * stride + off;
+  return __builtin_ia32_gathersiv8df(P{}, base, idx, -1, 8);  // mask: all 8 lanes
+#elif CATHLAB_SOA_W == 4 && defined(__AVX2__)
+  typedef int I4 __attribute__((vector_size(16)));
+  const I4 idx = I4{0, 1, 2, 3} * stride + off;
+#if defined(__clang__)
+  return __builtin_ia32_gatherd_pd256(P{}, base, idx, splat(-1.0), 8);
+#else
+  return __builtin_ia32_gathersiv4df(P{}, base, idx, splat(-1.0), 8);
+#endif
+#else
+  P r;
+  for (int j = 0; j < W; ++j) r[j] = base[j * stride + off];
+  return r;
+#endif
+}
+
+// a whole block with the state's own layout (Eigen: node positions 3 and rotations 9 doubles
+// apart): p_b - p_a from contiguous loads (AoS) and a de-interleave, M_b as M_a one lane down
+// (node e0 + W into the top lane), the 9th entries and the element constants by gathers
+SOA_INL void gather_block(const Views& vw, int e0, Block& b) {
+  const double* p = vw.pos + 3L * e0;
+#if CATHLAB_SOA_W == 4
+  const P d0 = ld(p + 3) - ld(p), d1 = ld(p + 7) - ld(p + 4), d2 = ld(p + 11) - ld(p + 8);
+  st(b.in[kDp + 0], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 0, 3, 6, 0), d2, 0, 1, 2, 5));
+  st(b.in[kDp + 1], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 1, 4, 7, 0), d2, 0, 1, 2, 6));
+  st(b.in[kDp + 2], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 2, 5, 0, 0), d2, 0, 1, 4, 7));
+#else
+  const P d0 = ld(p + 3) - ld(p), d1 = ld(p + 11) - ld(p + 8), d2 = ld(p + 19) - ld(p + 16);
+  st(b.in[kDp + 0], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 0, 3, 6, 9, 12, 15, 0, 0), d2, 0, 1, 2,
+                                            3, 4, 5, 10, 13));
+  st(b.in[kDp + 1], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 1, 4, 7, 10, 13, 0, 0, 0), d2, 0, 1, 2,
+                                            3, 4, 8, 11, 14));
+  st(b.in[kDp + 2], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 2, 5, 8, 11, 14, 0, 0, 0), d2, 0, 1, 2,
+                                            3, 4, 9, 12, 15));
+#endif
+  const double* ra = vw.rot + 9L * e0;
+  const double* pr = vw.props + static_cast<long>(e0) * vw.props_stride;
+  P ma[9];
+  for (int tl = 0; tl < 9 / W; ++tl) {
+    P r[W], rf[W], c[W];
+    for (int j = 0; j < W; ++j) {
+      r[j] = ld(ra + 9 * j + tl * W);
+      rf[j] = ld(pr + static_cast<long>(j) * vw.props_stride + vw.off_frame + tl * W);
+    }
+    transpose(r, ma + tl * W);
+    transpose(rf, c);
+    for (int i = 0; i < W; ++i) st(b.in[kFr + 3 * ((tl * W + i) % 3) + (tl * W + i) / 3], c[i]);
+  }
+  ma[8] = gather_lanes(ra, 9, 8);
+  st(b.in[kFr + 8], gather_lanes(pr, vw.props_stride, vw.off_frame + 8));
+  const double* rn = ra + 9 * W;  // node e0 + W
+  for (int m = 0; m < 9; ++m) {
+    const int at = 3 * (m % 3) + m / 3;
+    st(b.in[kMa + at], ma[m]);
+#if CATHLAB_SOA_W == 4
+    st(b.in[kMb + at], __builtin_shufflevector(ma[m], splat(rn[m]), 1, 2, 3, 4));
+#else
+    st(b.in[kMb + at], __builtin_shufflevector(ma[m], splat(rn[m]), 1, 2, 3, 4, 5, 6, 7, 8));
+#endif
+  }
+  for (int i = 0; i < 6; ++i) st(b.in[kK + i], gather_lanes(pr, vw.props_stride, vw.off_k + 7 * i));  // K(i, i)
+  st(b.in[kK + 6], gather_lanes(pr, vw.props_stride, vw.off_k + 1 + 6 * 5));                           // K(1, 5)
+  st(b.in[kK + 7], gather_lanes(pr, vw.props_stride, vw.off_k + 2 + 6 * 4));                           // K(2, 4)
+  st(b.in[kLen], gather_lanes(pr, vw.props_stride, vw.off_length));
+}
+
 SOA_INL void gather(const Views& vw, int e0, int hi, Block& b) {
   b.nlane = (hi - e0 < W) ? hi - e0 : W;
+  if (kTransposes && b.nlane == W && vw.pos_stride == 3 && vw.rot_stride == 9) {
+    for (int j = 0; j < W; ++j) b.e[j] = e0 + j;
+    gather_block(vw, e0, b);
+    return;
+  }
   const double* ma[W];
   const double* mb[W];
   const double* fr[W];
@@ -307,10 +383,7 @@ SOA_INL void gather(const Views& vw, int e0, int hi, Block& b) {
     const double* pr = vw.props + static_cast<long>(e) * vw.props_stride;
     fr[j] = pr + vw.off_frame;
     const double* k = pr + vw.off_k;
-    SOA_FOR3(i) {
-      b.in[kPa + i][j] = pa[i];
-      b.in[kPb + i][j] = pb[i];
-    }
+    SOA_FOR3(i) b.in[kDp + i][j] = pb[i] - pa[i];
     for (int i = 0; i < 6; ++i) b.in[kK + i][j] = k[i * 7];  // K(i, i)
     b.in[kK + 6][j] = k[1 + 6 * 5];                           // K(1, 5)
     b.in[kK + 7][j] = k[2 + 6 * 4];                           // K(2, 4)
@@ -566,7 +639,7 @@ template <bool kMid, bool kHess>
 SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
   const M3 A = mul(ld33(b, kMa), ld33(b, kFr));
   const M3 Bm = mul(ld33(b, kMb), ld33(b, kFr));
-  const V3 u = tmv(A, ld3(b, kPb) - ld3(b, kPa));
+  const V3 u = tmv(A, ld3(b, kDp));
   const M3 r = tmul(A, Bm);
   const P len = ld(b.in[kLen]);
   const Kpat K = ldk(b);
@@ -750,7 +823,7 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
   gather(vw, e0, hi, b);
   const M3 A = mul(ld33(b, kMa), ld33(b, kFr));
   const M3 Bm = mul(ld33(b, kMb), ld33(b, kFr));
-  const V3 u = tmv(A, ld3(b, kPb) - ld3(b, kPa));
+  const V3 u = tmv(A, ld3(b, kDp));
   const M3 r = tmul(A, Bm);
   const P len = ld(b.in[kLen]);
   const Kpat K = ldk(b);
