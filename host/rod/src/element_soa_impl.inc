@@ -723,7 +723,10 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
 
   const P energy = 0.5 * (y.v[0] * fy.v[0] + y.v[1] * fy.v[1] + y.v[2] * fy.v[2] + w.v[0] * fw.v[0] +
                           w.v[1] * fw.v[1] + w.v[2] * fw.v[2]);
-  const bool full = kTransposes && b.nlane == W;
+  // whole block in Eigen's layout (Mat6, Vec6): the stores' strides are constants, so every
+  // lane's address is a displacement from one base register
+  constexpr long kBlk = 36, kVec = 6;
+  const bool full = kTransposes && b.nlane == W && vw.blk_stride == kBlk && vw.vec_stride == kVec;
   const long e0 = b.e[0];
   alignas(64) double o[13][W];  // partial block: energy, strain, node gradient by lane
   {
@@ -739,8 +742,8 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
     const P s[6] = {y.v[0], y.v[1], y.v[2], w.v[0], w.v[1], w.v[2]};
     if (full) {
       st(vw.energy + e0, energy);
-      put_lanes<6>(s, vw.strain + e0 * vw.vec_stride, vw.vec_stride);
-      put_lanes<6>(g, vw.grad + e0 * vw.vec_stride, vw.vec_stride);
+      put_lanes<6>(s, vw.strain + e0 * kVec, kVec);
+      put_lanes<6>(g, vw.grad + e0 * kVec, kVec);
     } else {
       st(o[0], energy);
       for (int i = 0; i < 6; ++i) st(o[1 + i], s[i]), st(o[7 + i], g[i]);
@@ -782,8 +785,8 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
           return Hab.m[ri - 3][ci - 3];
       };
       if (full) {
-        put_block(dg, vw.diag + e0 * vw.blk_stride, vw.blk_stride);
-        put_block(of, vw.off + e0 * vw.blk_stride, vw.blk_stride);
+        put_block(dg, vw.diag + e0 * kBlk, kBlk);
+        put_block(of, vw.off + e0 * kBlk, kBlk);
       } else {
         alignas(64) double h[72][W];
         put_buf(dg, h, MakeInts<36>{});
