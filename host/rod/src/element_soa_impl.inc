@@ -635,8 +635,12 @@ struct Carry {
 };
 constexpr int kSymIdx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
-template <bool kMid, bool kHess>
-SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
+// kFull: a whole block in Eigen's layout (Mat6, Vec6; the caller checks), stored by the
+// transposes with constant strides (every lane's address a displacement from one base register);
+// else the lane-major buffers and scalar stores. Each variant is its own function so that its
+// frame (spill slots) stays small: short displacements, shorter instructions.
+template <bool kMid, bool kHess, bool kFull>
+__attribute__((noinline)) double element_block(const Views& vw, const Block& b, Carry& cy) {
   const M3 A = mul(ld33(b, kMa), ld33(b, kFr));
   const M3 Bm = mul(ld33(b, kMb), ld33(b, kFr));
   const V3 u = tmv(A, ld3(b, kDp));
@@ -723,10 +727,8 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
 
   const P energy = 0.5 * (y.v[0] * fy.v[0] + y.v[1] * fy.v[1] + y.v[2] * fy.v[2] + w.v[0] * fw.v[0] +
                           w.v[1] * fw.v[1] + w.v[2] * fw.v[2]);
-  // whole block in Eigen's layout (Mat6, Vec6): the stores' strides are constants, so every
-  // lane's address is a displacement from one base register
   constexpr long kBlk = 36, kVec = 6;
-  const bool full = kTransposes && b.nlane == W && vw.blk_stride == kBlk && vw.vec_stride == kVec;
+  constexpr bool full = kFull;
   const long e0 = b.e[0];
   alignas(64) double o[13][W];  // partial block: energy, strain, node gradient by lane
   {
@@ -740,7 +742,7 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
       g[i + 3] = lane_below(gxw.v[i], cy.gx[i]) + gal.v[i];
     }
     const P s[6] = {y.v[0], y.v[1], y.v[2], w.v[0], w.v[1], w.v[2]};
-    if (full) {
+    if constexpr (full) {
       st(vw.energy + e0, energy);
       put_lanes<6>(s, vw.strain + e0 * kVec, kVec);
       put_lanes<6>(g, vw.grad + e0 * kVec, kVec);
@@ -784,7 +786,7 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
         else
           return Hab.m[ri - 3][ci - 3];
       };
-      if (full) {
+      if constexpr (full) {
         put_block(dg, vw.diag + e0 * kBlk, kBlk);
         put_block(of, vw.off + e0 * kBlk, kBlk);
       } else {
@@ -805,7 +807,7 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
   }
   // energies summed in element order
   double esum = 0.0;
-  if (full) {
+  if constexpr (full) {
     for (int j = 0; j < W; ++j) esum += energy[j];
   } else {
     for (int j = 0; j < b.nlane; ++j) {
@@ -884,14 +886,22 @@ double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
   // double-buffered gather: block k + 1 is gathered before block k is computed, so that its
   // vector loads never wait on the gather's scalar stores (store forwarding cannot combine them)
   Block b[2];
+  const bool whole = kTransposes && v.blk_stride == 36 && v.vec_stride == 6;
   gather(v, lo, hi, b[0]);
   for (int e0 = lo, k = 0; e0 < hi; e0 += W, ++k) {
     if (e0 + W < hi) gather(v, e0 + W, hi, b[(k + 1) & 1]);
     const Block& cur = b[k & 1];
-    if (midpoint)
-      e += hessian ? element_block<true, true>(v, cur, cy) : element_block<true, false>(v, cur, cy);
-    else
-      e += hessian ? element_block<false, true>(v, cur, cy) : element_block<false, false>(v, cur, cy);
+    if (whole && cur.nlane == W) {
+      if (midpoint)
+        e += hessian ? element_block<true, true, true>(v, cur, cy) : element_block<true, false, true>(v, cur, cy);
+      else
+        e += hessian ? element_block<false, true, true>(v, cur, cy) : element_block<false, false, true>(v, cur, cy);
+    } else {
+      if (midpoint)
+        e += hessian ? element_block<true, true, false>(v, cur, cy) : element_block<true, false, false>(v, cur, cy);
+      else
+        e += hessian ? element_block<false, true, false>(v, cur, cy) : element_block<false, false, false>(v, cur, cy);
+    }
   }
   // node hi: grad_b and h_bb of element hi - 1 (lane W - 1 of the last block: a partial block
   // repeats its last element in the lanes past the end)
