@@ -417,26 +417,8 @@ constexpr AsinSeries make_asin() {
 }
 constexpr AsinSeries kAsin = make_asin();
 
-// rotation vector of r per lane (rotation.cpp's logmap) and its squared norm; `small` if every
-// lane's angle is in the packed series range (t < 0.3). Packed when every lane has cos t > 0 and
-// sin t < 0.29: t = asin(sin t) < 0.2942, phi = (asin(s) / s) * sin-axis by the series (no
-// atan2 / sqrt per lane; for an orthonormal r it is the same angle); else logmap per lane
-SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
-  {
-    const V3 sv = vee_skew(r);
-    const P sn2 = dot(sv, sv), cs = 0.5 * (trace(r) - 1.0);
-    const Idx fast = (sn2 < 0.0841) & (cs > 0.0);
-    bool all = true;
-    for (int j = 0; j < W; ++j) all = all && fast[j] != 0;
-    if (all) {
-      P f = splat(kAsin.a[kAsinTerms - 1]);
-      for (int k = kAsinTerms - 2; k >= 0; --k) f = f * sn2 + kAsin.a[k];
-      phi = f * sv;
-      t2 = dot(phi, phi);
-      small = true;
-      return;
-    }
-  }
+// logmap_lanes per lane, out of line (its buffers and calls stay out of the block's frame)
+__attribute__((noinline)) void logmap_per_lane(const M3& r, V3& phi, P& t2, bool& small) {
   alignas(64) double rb[9][W], ph[3][W], tb[W];
   SOA_FOR3(i) SOA_FOR3(j) st(rb[3 * i + j], r.m[i][j]);
   small = true;
@@ -466,17 +448,31 @@ SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
   t2 = ld(tb);
 }
 
-// Rodrigues coefficients at t/2 (half_rotation) and the log-Jacobian k, k1 at t (from t^2)
-SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
-  if (small) {
-    const P h2 = 0.25 * t2;
-    series(kCos, h2, rc.c, rc.c1, rc.c2);
-    series(kSin, h2, rc.s, rc.s1, rc.s2);
-    series(kVers, h2, rc.b, rc.b1, rc.b2);
-    kk = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
-    k1 = 1.0 / 360.0 + t2 * (1.0 / 7560.0 + t2 * (1.0 / 201600.0 + t2 / 5987520.0));
-    return;
+// rotation vector of r per lane (rotation.cpp's logmap) and its squared norm; `small` if every
+// lane's angle is in the packed series range (t < 0.3). Packed when every lane has cos t > 0 and
+// sin t < 0.29: t = asin(sin t) < 0.2942, phi = (asin(s) / s) * sin-axis by the series (no
+// atan2 / sqrt per lane; for an orthonormal r it is the same angle); else logmap per lane
+SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
+  {
+    const V3 sv = vee_skew(r);
+    const P sn2 = dot(sv, sv), cs = 0.5 * (trace(r) - 1.0);
+    const Idx fast = (sn2 < 0.0841) & (cs > 0.0);
+    bool all = true;
+    for (int j = 0; j < W; ++j) all = all && fast[j] != 0;
+    if (all) {
+      P f = splat(kAsin.a[kAsinTerms - 1]);
+      for (int k = kAsinTerms - 2; k >= 0; --k) f = f * sn2 + kAsin.a[k];
+      phi = f * sv;
+      t2 = dot(phi, phi);
+      small = true;
+      return;
+    }
   }
+  logmap_per_lane(r, phi, t2, small);
+}
+
+// the closed forms per lane, out of line
+__attribute__((noinline)) void coeffs_per_lane(P t2, Rc& rc, P& kk, P& k1) {
   alignas(64) double o[11][W];
   for (int j = 0; j < W; ++j) {
     double r9[9], k2[2];
@@ -489,6 +485,20 @@ SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
   rc = {ld(o[0]), ld(o[1]), ld(o[2]), ld(o[3]), ld(o[4]), ld(o[5]), ld(o[6]), ld(o[7]), ld(o[8])};
   kk = ld(o[9]);
   k1 = ld(o[10]);
+}
+
+// Rodrigues coefficients at t/2 (half_rotation) and the log-Jacobian k, k1 at t (from t^2)
+SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
+  if (small) {
+    const P h2 = 0.25 * t2;
+    series(kCos, h2, rc.c, rc.c1, rc.c2);
+    series(kSin, h2, rc.s, rc.s1, rc.s2);
+    series(kVers, h2, rc.b, rc.b1, rc.b2);
+    kk = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
+    k1 = 1.0 / 360.0 + t2 * (1.0 / 7560.0 + t2 * (1.0 / 201600.0 + t2 / 5987520.0));
+    return;
+  }
+  coeffs_per_lane(t2, rc, kk, k1);
 }
 
 // compile-time index packs (no <utility> here, see the design note)
