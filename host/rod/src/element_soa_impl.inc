@@ -137,6 +137,31 @@ SOA_INL M3 adat(const M3& a, const V3& d) {
   r.m[2][1] = r.m[1][2];
   return r;
 }
+SOA_INL void mirror(M3& r) {
+  r.m[1][0] = r.m[0][1];
+  r.m[2][0] = r.m[0][2];
+  r.m[2][1] = r.m[1][2];
+}
+// a^T b where it is known to be symmetric: one triangle, mirrored
+SOA_INL M3 tmul_sym(const M3& a, const M3& b) {
+  M3 r;
+  SOA_FOR3(i) for (int j = i; j < 3; ++j) r.m[i][j] = a.m[0][i] * b.m[0][j] + a.m[1][i] * b.m[1][j] + a.m[2][i] * b.m[2][j];
+  mirror(r);
+  return r;
+}
+// a m a^T for a symmetric m (both triangles set): x = a m, one triangle of x a^T
+SOA_INL M3 congr_sym(const M3& a, const M3& m) {
+  const M3 x = mul(a, m);
+  M3 r;
+  SOA_FOR3(i) for (int j = i; j < 3; ++j) r.m[i][j] = x.m[i][0] * a.m[j][0] + x.m[i][1] * a.m[j][1] + x.m[i][2] * a.m[j][2];
+  mirror(r);
+  return r;
+}
+// sym(a b): one triangle of (a b + (a b)^T) / 2
+SOA_INL M3 sym_mul(const M3& a, const M3& b) {
+  const M3 x = mul(a, b);
+  return sym(x);
+}
 SOA_INL V3 vee_skew(const M3& m) {
   return {{0.5 * (m.m[2][1] - m.m[1][2]), 0.5 * (m.m[0][2] - m.m[2][0]), 0.5 * (m.m[1][0] - m.m[0][1])}};
 }
@@ -673,7 +698,8 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
       // p = hat(fw) r^T / 2, h_xx = sym(p) - tr(p) I
       const M3 p = 0.5 * hat_mul(fw, transpose(r));
       mux = k12_times(K, swx);
-      mxx = tmul(swx, diag_mul(K.kd2, swx)) + sym(p);
+      // symmetric: swx^T kd2 swx + sym(p) - tr(p) I (one triangle)
+      mxx = adat(transpose(swx), K.kd2) + sym(p);
       add_diag(mxx, -trace(p));
       Muu = adat(A, K.kd1);
     }
@@ -697,8 +723,8 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     kmul(K, y, w, fy, fw);
     const V3 pxu = cross(psi, u);
     const P pu = dot(psi, u);
-    M3 jpsi = rc.c1 * outer(u, psi) + rc.s1 * outer(pxu, psi) - rc.s * hat(u) + (rc.b1 * pu) * outer(psi, psi) +
-              rc.b * outer(psi, u);
+    // jpsi = (c1 u + s1 psi x u + b1 (psi.u) psi) psi^T + b psi u^T - s [u] + b (psi.u) I
+    M3 jpsi = outer(rc.c1 * u + rc.s1 * pxu + (rc.b1 * pu) * psi, psi) + rc.b * outer(psi, u) - rc.s * hat(u);
     add_diag(jpsi, rc.b * pu);
     const P t2 = dot(phi, phi);
     M3 jinv = kk * outer(phi, phi) - 0.5 * hat(phi);
@@ -706,31 +732,41 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     const M3 dy = -0.5 * jpsi;  // dy/dphi
     const M3 syx = mul(dy, jinv);
     gu = tmv(e, fy);
-    gx = tmv(syx, fy) + tmv(jinv, fw);
+    // gx = syx^T fy + jinv^T fw = jinv^T gphi
+    const V3 gphi = fw + tmv(dy, fy);
+    gx = tmv(jinv, gphi);
     if constexpr (kHess) {
-      // Hessians of fy . exp([psi]) u (half_rotation_hessian)
-      const M3 pp = outer(psi, psi);
+      // Hessians of fy . exp([psi]) u (half_rotation_hessian), hpp symmetric:
+      // hpp = psi v^T + v psi^T + b (u fy^T + fy u^T) + dd I, v = s1 u x fy + b1 q + (al / 2) psi
       const V3 uxf = cross(u, fy);
       const P fu = dot(fy, u), pw = dot(psi, uxf), pf = dot(psi, fy);
       const V3 q = pf * u + pu * fy;
-      M3 hpp = (fu * rc.c2 + pw * rc.s2 + (pu * pf) * rc.b2) * pp + rc.s1 * (outer(psi, uxf) + outer(uxf, psi)) +
-               rc.b1 * (outer(psi, q) + outer(q, psi)) + rc.b * (outer(u, fy) + outer(fy, u));
-      add_diag(hpp, fu * rc.c1 + pw * rc.s1 + (pu * pf) * rc.b1);
-      M3 hpu = rc.c1 * outer(psi, fy) + rc.s1 * outer(psi, cross(fy, psi)) - rc.s * hat(fy) + (rc.b1 * pf) * pp +
-               rc.b * outer(fy, psi);
+      const P al = fu * rc.c2 + pw * rc.s2 + (pu * pf) * rc.b2;
+      const P dd = fu * rc.c1 + pw * rc.s1 + (pu * pf) * rc.b1;
+      // hphiphi = hpp / 4, the 1/4 taken into v, b u and dd
+      const V3 v4 = 0.25 * (rc.s1 * uxf + rc.b1 * q + (0.5 * al) * psi);
+      const V3 z4 = (0.25 * rc.b) * u;
+      M3 hff;
+      SOA_FOR3(i) for (int j = i; j < 3; ++j) hff.m[i][j] = psi.v[i] * v4.v[j] + v4.v[i] * psi.v[j] + z4.v[i] * fy.v[j] + fy.v[i] * z4.v[j];
+      SOA_FOR3(i) hff.m[i][i] += 0.25 * dd;
+      mirror(hff);
+      // hpu = psi (c1 fy + s1 fy x psi + b1 pf psi)^T + b fy psi^T - s [fy] + b pf I
+      M3 hpu = outer(psi, rc.c1 * fy + rc.s1 * cross(fy, psi) + (rc.b1 * pf) * psi) + rc.b * outer(fy, psi) -
+               rc.s * hat(fy);
       add_diag(hpu, rc.b * pf);
-      const V3 gphi = fw + tmv(dy, fy);
       // dinvjac(phi, gphi) = -hat(g)/2 + k (pg I + phi g^T - 2 g phi^T) + k1 (phi pg - t2 g) phi^T
       const P pg = dot(phi, gphi);
-      M3 dj = kk * (outer(phi, gphi) - 2.0 * outer(gphi, phi)) + k1 * outer(pg * phi - t2 * gphi, phi) -
-              0.5 * hat(gphi);
+      M3 dj = outer(kk * phi, gphi) + outer(k1 * (pg * phi - t2 * gphi) - (2.0 * kk) * gphi, phi) - 0.5 * hat(gphi);
       add_diag(dj, kk * pg);
-      const M3 hxx = tmul(jinv, mul(0.25 * hpp, jinv)) + 0.5 * hat(tmv(jinv, gphi)) + mul(dj, jinv);
-      // h_ux = hphiu^T jinv with hphiu = -hpu / 2 (and hphiphi = hpp / 4 above)
+      // sym(h_xx) = jinv^T hphiphi jinv + sym(dj jinv) (the term hat(jinv^T gphi) / 2 of h_xx
+      // is skew: no part of sym)
+      const M3 hxs = congr_sym(transpose(jinv), hff) + sym_mul(dj, jinv);
+      // h_ux = hphiu^T jinv with hphiu = -hpu / 2
       const M3 hux = tmul(-0.5 * hpu, jinv);
       const M3 t1 = diag_mul(K.kd1, syx) + k12_times(K, jinv);
       mux = tmul(e, t1) + hux;
-      mxx = tmul(syx, t1) + tmul(jinv, k12t_times(K, syx) + diag_mul(K.kd2, jinv)) + sym(hxx);
+      // S^T K S (symmetric, one triangle) + sym(h_xx)
+      mxx = tmul_sym(syx, t1) + tmul_sym(jinv, k12t_times(K, syx) + diag_mul(K.kd2, jinv)) + hxs;
       Muu = adat(mult(A, e), K.kd1);  // (A e^T) diag(kd1) (A e^T)^T
     }
   }
@@ -763,7 +799,7 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     SOA_FOR3(i) cy.gw[i] = guw.v[i], cy.gx[i] = gxw.v[i];
     if constexpr (kHess) {
       const M3 Mux = mult(mul(A, mux), A);
-      const M3 Mxx = mult(mul(A, mxx), A);
+      const M3 Mxx = congr_sym(A, mxx);  // mxx is symmetric (both variants)
       const V3 uw = mv(A, u);
       const M3 Q = mul_hat(Muu, uw);          // Muu U
       const M3 Pm = -1.0 * hat_mul(uw, Mux);  // U^T Mux
