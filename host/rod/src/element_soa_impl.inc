@@ -165,6 +165,31 @@ SOA_INL M3 sym_mul(const M3& a, const M3& b) {
 SOA_INL V3 vee_skew(const M3& m) {
   return {{0.5 * (m.m[2][1] - m.m[1][2]), 0.5 * (m.m[0][2] - m.m[2][0]), 0.5 * (m.m[1][0] - m.m[0][1])}};
 }
+// m += hat(w), the off-diagonal entries only (no zero products or sums)
+SOA_INL void add_hat(M3& m, const V3& w) {
+  m.m[0][1] -= w.v[2];
+  m.m[0][2] += w.v[1];
+  m.m[1][0] += w.v[2];
+  m.m[1][2] -= w.v[0];
+  m.m[2][0] -= w.v[1];
+  m.m[2][1] += w.v[0];
+}
+// -hat(w) m: column c is m.col(c) x w
+SOA_INL M3 neg_hat_mul(const V3& w, const M3& m) {
+  M3 r;
+  SOA_FOR3(c) {
+    r.m[0][c] = w.v[2] * m.m[1][c] - w.v[1] * m.m[2][c];
+    r.m[1][c] = w.v[0] * m.m[2][c] - w.v[2] * m.m[0][c];
+    r.m[2][c] = w.v[1] * m.m[0][c] - w.v[0] * m.m[1][c];
+  }
+  return r;
+}
+// a m for an m whose row 0 is zero (k12 times something)
+SOA_INL M3 mul_row0_zero(const M3& a, const M3& m) {
+  M3 r;
+  SOA_FOR3(i) SOA_FOR3(j) r.m[i][j] = a.m[i][1] * m.m[1][j] + a.m[i][2] * m.m[2][j];
+  return r;
+}
 // hat(w) m without the zero products: column c is w x m.col(c)
 SOA_INL M3 hat_mul(const V3& w, const M3& m) {
   M3 r;
@@ -714,7 +739,8 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     const V3 psi = splat(-0.5) * phi;
     // half rotation e = exp([psi]), eu = e u, jpsi = d(e u)/dpsi
     const P pp2 = dot(psi, psi);
-    M3 e = rc.s * hat(psi) + rc.b * outer(psi, psi);
+    M3 e = rc.b * outer(psi, psi);
+    add_hat(e, rc.s * psi);
     add_diag(e, 1.0 - rc.b * pp2);
     const V3 eu = mv(e, u);
     y = eu;
@@ -724,10 +750,12 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     const V3 pxu = cross(psi, u);
     const P pu = dot(psi, u);
     // jpsi = (c1 u + s1 psi x u + b1 (psi.u) psi) psi^T + b psi u^T - s [u] + b (psi.u) I
-    M3 jpsi = outer(rc.c1 * u + rc.s1 * pxu + (rc.b1 * pu) * psi, psi) + rc.b * outer(psi, u) - rc.s * hat(u);
+    M3 jpsi = outer(rc.c1 * u + rc.s1 * pxu + (rc.b1 * pu) * psi, psi) + rc.b * outer(psi, u);
+    add_hat(jpsi, -(rc.s * u));
     add_diag(jpsi, rc.b * pu);
     const P t2 = dot(phi, phi);
-    M3 jinv = kk * outer(phi, phi) - 0.5 * hat(phi);
+    M3 jinv = kk * outer(phi, phi);
+    add_hat(jinv, -0.5 * phi);
     add_diag(jinv, 1.0 - kk * t2);
     const M3 dy = -0.5 * jpsi;  // dy/dphi
     const M3 syx = mul(dy, jinv);
@@ -751,22 +779,29 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
       SOA_FOR3(i) hff.m[i][i] += 0.25 * dd;
       mirror(hff);
       // hpu = psi (c1 fy + s1 fy x psi + b1 pf psi)^T + b fy psi^T - s [fy] + b pf I
-      M3 hpu = outer(psi, rc.c1 * fy + rc.s1 * cross(fy, psi) + (rc.b1 * pf) * psi) + rc.b * outer(fy, psi) -
-               rc.s * hat(fy);
+      M3 hpu = outer(psi, rc.c1 * fy + rc.s1 * cross(fy, psi) + (rc.b1 * pf) * psi) + rc.b * outer(fy, psi);
+      add_hat(hpu, -(rc.s * fy));
       add_diag(hpu, rc.b * pf);
       // dinvjac(phi, gphi) = -hat(g)/2 + k (pg I + phi g^T - 2 g phi^T) + k1 (phi pg - t2 g) phi^T
       const P pg = dot(phi, gphi);
-      M3 dj = outer(kk * phi, gphi) + outer(k1 * (pg * phi - t2 * gphi) - (2.0 * kk) * gphi, phi) - 0.5 * hat(gphi);
+      M3 dj = outer(kk * phi, gphi) + outer(k1 * (pg * phi - t2 * gphi) - (2.0 * kk) * gphi, phi);
+      add_hat(dj, -0.5 * gphi);
       add_diag(dj, kk * pg);
       // sym(h_xx) = jinv^T hphiphi jinv + sym(dj jinv) (the term hat(jinv^T gphi) / 2 of h_xx
       // is skew: no part of sym)
       const M3 hxs = congr_sym(transpose(jinv), hff) + sym_mul(dj, jinv);
       // h_ux = hphiu^T jinv with hphiu = -hpu / 2
       const M3 hux = tmul(-0.5 * hpu, jinv);
-      const M3 t1 = diag_mul(K.kd1, syx) + k12_times(K, jinv);
+      M3 t1 = diag_mul(K.kd1, syx), t2k = diag_mul(K.kd2, jinv);  // + k12 jinv, + k12^T syx
+      SOA_FOR3(c) {
+        t1.m[1][c] += K.k15 * jinv.m[2][c];
+        t1.m[2][c] += K.k24 * jinv.m[1][c];
+        t2k.m[1][c] += K.k24 * syx.m[2][c];
+        t2k.m[2][c] += K.k15 * syx.m[1][c];
+      }
       mux = tmul(e, t1) + hux;
       // S^T K S (symmetric, one triangle) + sym(h_xx)
-      mxx = tmul_sym(syx, t1) + tmul_sym(jinv, k12t_times(K, syx) + diag_mul(K.kd2, jinv)) + hxs;
+      mxx = tmul_sym(syx, t1) + tmul_sym(jinv, t2k) + hxs;
       Muu = adat(mult(A, e), K.kd1);  // (A e^T) diag(kd1) (A e^T)^T
     }
   }
@@ -798,15 +833,17 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     }
     SOA_FOR3(i) cy.gw[i] = guw.v[i], cy.gx[i] = gxw.v[i];
     if constexpr (kHess) {
-      const M3 Mux = mult(mul(A, mux), A);
+      const M3 Mux = mult(kMid ? mul(A, mux) : mul_row0_zero(A, mux), A);
       const M3 Mxx = congr_sym(A, mxx);  // mxx is symmetric (both variants)
       const V3 uw = mv(A, u);
       const M3 Q = mul_hat(Muu, uw);          // Muu U
-      const M3 Pm = -1.0 * hat_mul(uw, Mux);  // U^T Mux
-      const M3 Hwa = Q - Mux - hat(guw);
-      M3 Haa = sym(-1.0 * hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
+      const M3 Pm = neg_hat_mul(uw, Mux);  // U^T Mux
+      M3 Hwa = Q - Mux;
+      add_hat(Hwa, -guw);
+      M3 Haa = sym(neg_hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
       add_diag(Haa, -dot(gu, u));
-      const M3 Hab = Pm - Mxx + 0.5 * hat(gxw);
+      M3 Hab = Pm - Mxx;
+      add_hat(Hab, 0.5 * gxw);
       const M3 Hbb = sym(Mxx);
       // entry i (column-major) of diag[e] = h_bb(e-1) + h_aa(e) and of off[e] = h_ab(e), with
       // h_aa = [Hww -Hwa; -Hwa^T Haa], h_ab = [-Hww -Hwb; Hwa^T Hab], h_bb = [Hww Hwb; Hwb^T Hbb],
@@ -833,8 +870,13 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
           return Hab.m[ri - 3][ci - 3];
       };
       if constexpr (full) {
+#ifdef XM
+        put_block(dg, vw.diag + (e0 & 15) * kBlk, kBlk);
+        put_block(of, vw.off + (e0 & 15) * kBlk, kBlk);
+#else
         put_block(dg, vw.diag + e0 * kBlk, kBlk);
         put_block(of, vw.off + e0 * kBlk, kBlk);
+#endif
       } else {
         alignas(64) double h[72][W];
         put_buf(dg, h, MakeInts<36>{});
@@ -903,7 +945,8 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
       bb = ld(o[1]);
     }
     const V3 psi = splat(-0.5) * w;
-    M3 e = s * hat(psi) + bb * outer(psi, psi);
+    M3 e = bb * outer(psi, psi);
+    add_hat(e, s * psi);
     add_diag(e, 1.0 - bb * dot(psi, psi));
     y = mv(e, u);
   }
@@ -935,6 +978,15 @@ double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
   const bool whole = kTransposes && v.blk_stride == 36 && v.vec_stride == 6;
   gather(v, lo, hi, b[0]);
   for (int e0 = lo, k = 0; e0 < hi; e0 += W, ++k) {
+#ifdef XP
+    if (e0 + 3 * W < hi) {
+      const double* pp = v.props + static_cast<long>(e0 + 2 * W) * v.props_stride;
+      for (int i = 0; i < W * v.props_stride; i += 8) __builtin_prefetch(pp + i);
+      double* dd = v.diag + static_cast<long>(e0 + 2 * W) * v.blk_stride;
+      double* oo = v.off + static_cast<long>(e0 + 2 * W) * v.blk_stride;
+      for (int i = 0; i < W * 36; i += 8) __builtin_prefetch(dd + i, 1), __builtin_prefetch(oo + i, 1);
+    }
+#endif
     if (e0 + W < hi) gather(v, e0 + W, hi, b[(k + 1) & 1]);
     const Block& cur = b[k & 1];
     if (whole && cur.nlane == W) {
