@@ -568,6 +568,31 @@ typedef double P4 __attribute__((vector_size(32)));
 typedef double P2 __attribute__((vector_size(16)));
 SOA_INL void st4(double* p, P4 v) { __builtin_memcpy(p, &v, sizeof v); }
 SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+#if CATHLAB_SOA_W == 8
+// 256-bit half / 128-bit quarter q of an 8-lane pack: by the extract instructions (which store
+// straight to memory) where GCC's generic shuffle would move the half down first (one more op)
+SOA_INL P4 half(P b, int h) {
+#if defined(__AVX512F__)
+  return h == 0 ? __builtin_shufflevector(b, b, 0, 1, 2, 3) : __builtin_ia32_extractf64x4_mask(b, 1, P4{}, -1);
+#else
+  return h == 0 ? __builtin_shufflevector(b, b, 0, 1, 2, 3) : __builtin_shufflevector(b, b, 4, 5, 6, 7);
+#endif
+}
+SOA_INL P2 quarter2(P b) {
+#if defined(__AVX512F__)
+  typedef float F16 __attribute__((vector_size(64)));
+  typedef float F4 __attribute__((vector_size(16)));
+  F16 f;
+  __builtin_memcpy(&f, &b, sizeof f);
+  const F4 q = __builtin_ia32_extractf32x4_mask(f, 2, F4{}, -1);
+  P2 r;
+  __builtin_memcpy(&r, &q, sizeof r);
+  return r;
+#else
+  return __builtin_shufflevector(b, b, 4, 5);
+#endif
+}
+#endif
 
 // (prev[W-1], cur[0], .., cur[W-2]): the lane below, lane 0 from the previous block
 SOA_INL P lane_below(P cur, P prev) {
@@ -632,14 +657,14 @@ SOA_INL void put_lanes(const P* r, double* dst, long stride) {
   for (int m = 0; m < 4; ++m) {
     double* d0 = dst + m * stride;
     double* d1 = dst + (m + 4) * stride;
-    st4(d0, __builtin_shufflevector(b[m], b[m], 0, 1, 2, 3));
-    st4(d1, __builtin_shufflevector(b[m], b[m], 4, 5, 6, 7));
+    st4(d0, half(b[m], 0));
+    st4(d1, half(b[m], 1));
     if constexpr (N == 8) {
-      st4(d0 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 0, 1, 2, 3));
-      st4(d1 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 4, 5, 6, 7));
+      st4(d0 + 4, half(b[4 + m], 0));
+      st4(d1 + 4, half(b[4 + m], 1));
     } else if constexpr (N == 6) {
       st2(d0 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 0, 1));
-      st2(d1 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 4, 5));
+      st2(d1 + 4, quarter2(b[4 + m]));
     }
   }
 #else
