@@ -774,15 +774,15 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     kmul(K, y, w, fy, fw);
     const V3 pxu = cross(psi, u);
     const P pu = dot(psi, u);
-    // jpsi = (c1 u + s1 psi x u + b1 (psi.u) psi) psi^T + b psi u^T - s [u] + b (psi.u) I
-    M3 jpsi = outer(rc.c1 * u + rc.s1 * pxu + (rc.b1 * pu) * psi, psi) + rc.b * outer(psi, u);
-    add_hat(jpsi, -(rc.s * u));
-    add_diag(jpsi, rc.b * pu);
+    // dy/dphi = -jpsi / 2, jpsi = d(e u)/dpsi =
+    // (c1 u + s1 psi x u + b1 (psi.u) psi) psi^T + b psi u^T - s [u] + b (psi.u) I
+    M3 dy = outer(-0.5 * (rc.c1 * u + rc.s1 * pxu + (rc.b1 * pu) * psi), psi) + outer(psi, (-0.5 * rc.b) * u);
+    add_hat(dy, (0.5 * rc.s) * u);
+    add_diag(dy, -0.5 * (rc.b * pu));
     const P t2 = dot(phi, phi);
     M3 jinv = kk * outer(phi, phi);
     add_hat(jinv, -0.5 * phi);
     add_diag(jinv, 1.0 - kk * t2);
-    const M3 dy = -0.5 * jpsi;  // dy/dphi
     const M3 syx = mul(dy, jinv);
     gu = tmv(e, fy);
     // gx = syx^T fy + jinv^T fw = jinv^T gphi
@@ -803,10 +803,11 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
       SOA_FOR3(i) for (int j = i; j < 3; ++j) hff.m[i][j] = psi.v[i] * v4.v[j] + v4.v[i] * psi.v[j] + z4.v[i] * fy.v[j] + fy.v[i] * z4.v[j];
       SOA_FOR3(i) hff.m[i][i] += 0.25 * dd;
       mirror(hff);
-      // hpu = psi (c1 fy + s1 fy x psi + b1 pf psi)^T + b fy psi^T - s [fy] + b pf I
-      M3 hpu = outer(psi, rc.c1 * fy + rc.s1 * cross(fy, psi) + (rc.b1 * pf) * psi) + rc.b * outer(fy, psi);
-      add_hat(hpu, -(rc.s * fy));
-      add_diag(hpu, rc.b * pf);
+      // hphiu = -hpu / 2, hpu = psi (c1 fy + s1 fy x psi + b1 pf psi)^T + b fy psi^T - s [fy] + b pf I
+      M3 hphiu = outer(psi, -0.5 * (rc.c1 * fy + rc.s1 * cross(fy, psi) + (rc.b1 * pf) * psi)) +
+                 outer(fy, (-0.5 * rc.b) * psi);
+      add_hat(hphiu, (0.5 * rc.s) * fy);
+      add_diag(hphiu, -0.5 * (rc.b * pf));
       // dinvjac(phi, gphi) = -hat(g)/2 + k (pg I + phi g^T - 2 g phi^T) + k1 (phi pg - t2 g) phi^T
       const P pg = dot(phi, gphi);
       M3 dj = outer(kk * phi, gphi) + outer(k1 * (pg * phi - t2 * gphi) - (2.0 * kk) * gphi, phi);
@@ -815,8 +816,8 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
       // sym(h_xx) = jinv^T hphiphi jinv + sym(dj jinv) (the term hat(jinv^T gphi) / 2 of h_xx
       // is skew: no part of sym)
       const M3 hxs = congr_sym(transpose(jinv), hff) + sym_mul(dj, jinv);
-      // h_ux = hphiu^T jinv with hphiu = -hpu / 2
-      const M3 hux = tmul(-0.5 * hpu, jinv);
+      // h_ux = hphiu^T jinv
+      const M3 hux = tmul(hphiu, jinv);
       M3 t1 = diag_mul(K.kd1, syx), t2k = diag_mul(K.kd2, jinv);  // + k12 jinv, + k12^T syx
       SOA_FOR3(c) {
         t1.m[1][c] += K.k15 * jinv.m[2][c];
@@ -865,11 +866,19 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
       const M3 Pm = neg_hat_mul(uw, Mux);  // U^T Mux
       M3 Hwa = Q - Mux;
       add_hat(Hwa, -guw);
-      M3 Haa = sym(neg_hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
+      // Haa = U^T Q - Pm - Pm^T + Mxx + (g u^T + u g^T) / 2 - (g.u) I, symmetric: one triangle
+      // ((U^T Q)_ij = (Q.col(j) x uw)_i)
+      M3 Haa;
+      const V3 hg = 0.5 * guw;
+      SOA_FOR3(i) for (int j = i; j < 3; ++j) {
+        const P uq = uw.v[(i + 2) % 3] * Q.m[(i + 1) % 3][j] - uw.v[(i + 1) % 3] * Q.m[(i + 2) % 3][j];
+        Haa.m[i][j] = uq - (Pm.m[i][j] + Pm.m[j][i]) + Mxx.m[i][j] + (hg.v[i] * uw.v[j] + uw.v[i] * hg.v[j]);
+      }
       add_diag(Haa, -dot(gu, u));
+      mirror(Haa);
       M3 Hab = Pm - Mxx;
       add_hat(Hab, 0.5 * gxw);
-      const M3 Hbb = sym(Mxx);
+      const M3& Hbb = Mxx;  // symmetric by construction
       // entry i (column-major) of diag[e] = h_bb(e-1) + h_aa(e) and of off[e] = h_ab(e), with
       // h_aa = [Hww -Hwa; -Hwa^T Haa], h_ab = [-Hww -Hwb; Hwa^T Hab], h_bb = [Hww Hwb; Hwb^T Hbb],
       // Hww = Muu, Hwb = Mux; symmetric 3x3 blocks read from their upper triangle
