@@ -22,7 +22,15 @@ constexpr bool kTransposes = false;
 
 #define SOA_INL inline __attribute__((always_inline))
 
-SOA_INL P splat(double x) { return P{} + x; }
+SOA_INL P splat(double x) {  // a broadcast (P{} + x would be an add)
+#if CATHLAB_SOA_W == 4
+  return P{x, x, x, x};
+#elif CATHLAB_SOA_W == 8
+  return P{x, x, x, x, x, x, x, x};
+#else
+  return P{} + x;
+#endif
+}
 SOA_INL P ld(const double* p) {
   P r;
   __builtin_memcpy(&r, p, sizeof r);
