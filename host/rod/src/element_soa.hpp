@@ -5,22 +5,29 @@
 // vectorises poorly inside the element (3-vectors in 2-/4-wide registers; AVX2 on the Eigen
 // kernel cut instructions 40 % but time ~5-10 %). The elements are independent, so here every
 // scalar of the derivation (element.hpp) is a pack of W elements' values and each 3x3 operation
-// is 9..27 full-width vector operations. Per block of W elements: gather the inputs (nodes,
-// rotations, frame, the 8 stiffness entries of ElementProps::k's pattern, length) into lanes
-// (one block ahead, so the packs' loads never wait on the gather's scalar stores), run layer 2
-// + layer 1 on packs, build the three 6x6 blocks as packs and store them by in-register W x W
-// transposes: off[e] = h_ab, diag[e] = h_bb(e-1) + h_aa(e) (h_bb of the lane below by a lane
-// shift, lane 0's from the previous block), i.e. the sums element_eval + assemble make when they
-// assign h_bb and then add h_aa in memory; a partial last block goes through a scalar scatter.
-// Measured: the scalar scatter (and gather) through memory was about half of the packed paper
-// kernel's time. Transcendentals are per lane only off the common path: logmap is packed when
+// is 9..27 full-width vector operations. Per block of W elements: gather the inputs into lanes
+// one block ahead (whole blocks in the state's own layout: p_b - p_a from contiguous loads and a
+// de-interleave, M_a by row loads + W x W transposes, M_b as M_a moved down one lane, the frame by
+// transposes, the 9th entries and the 9 element constants by hardware gathers), run layer 2 +
+// layer 1 on packs, and form every output entry as it is stored: the 6x6 blocks entry by entry
+// (compile-time indices), diag[e] = h_bb(e-1) + h_aa(e) with h_bb(e-1) from the lane below
+// (lane 0 from the previous block's packs, the carry), the node gradient likewise, stored by
+// the first rounds of the W x W transpose in registers and half-width stores for the last one
+// (Eigen's strides as constants); a partial block (and SSE2, where the transposes cost more than
+// they save) goes through lane-major buffers and scalar stores. Symmetric pieces are computed
+// by one triangle: mxx = S^T K S + sym(h_xx) (both variants), its world form Mxx = Hbb, Haa,
+// Muu, the midpoint's hpp. Each block variant (variant x hessian x whole/partial) is its own
+// function, so its spill slots stay within short displacements.
+// Transcendentals are per lane only off the common path: logmap is packed when
 // every lane has cos t > 0 and sin t < 0.29 (angle from an asin series, no atan2), and the
 // Rodrigues / log-Jacobian coefficients are packed series when every angle is < 0.3 (every
 // element of a fine rod); otherwise logmap's atan2 / near-pi branch and the closed forms run per
-// lane through the scalar reference functions.
+// lane through the scalar reference functions (out of line).
 // Differences to the scalar kernel are rounding only: other association of the same sums,
-// symmetric blocks mirrored from one triangle (exactly symmetric here), FMA contraction in the
-// AVX TUs (checked against element_eval to ~1e-12 relative in tests/rod/element_soa_test.cpp).
+// symmetric blocks mirrored from one triangle (exactly symmetric here), products merged where
+// they share a factor, FMA contraction in the AVX TUs (checked against element_eval to ~1e-12
+// relative in tests/rod/element_soa_test.cpp). Round 2 and its measurements: docs/rod.md,
+// "Element kernel, round 2".
 //
 // ISA: this header and element_soa_impl.inc include no other header (no Eigen, no libstdc++),
 // so that the same source compiled three times (element_soa_{sse2,avx2,avx512}.cpp, flags per
