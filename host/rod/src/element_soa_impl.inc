@@ -776,6 +776,7 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
     add_hat(e, rc.s * psi);
     add_diag(e, 1.0 - rc.b * pp2);
     const V3 eu = mv(e, u);
+    if constexpr (kHess) Muu = adat(mult(A, e), K.kd1);  // (A e^T) diag(kd1) (A e^T)^T
     y = eu;
     y.v[0] -= len;
     w = phi;
@@ -836,7 +837,6 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
       mux = tmul(e, t1) + hux;
       // S^T K S (symmetric, one triangle) + sym(h_xx)
       mxx = tmul_sym(syx, t1) + tmul_sym(jinv, t2k) + hxs;
-      Muu = adat(mult(A, e), K.kd1);  // (A e^T) diag(kd1) (A e^T)^T
     }
   }
 
