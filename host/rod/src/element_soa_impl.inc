@@ -350,15 +350,22 @@ SOA_INL void gather33(const double* const* src, Block& b, int at) {
     for (int j = 0; j < W; ++j) b.in[at + 3 * (m % 3) + m / 3][j] = src[j][m];
 }
 
-// base[j * stride + off] of the W lanes (hardware gather where there is one)
-SOA_INL P gather_lanes(const double* base, int stride, int off) {
+// lane offsets j * stride of the hardware gathers (int32, in doubles), formed once per block
+#if CATHLAB_SOA_W == 8
+typedef int GIdx __attribute__((vector_size(32)));
+#else
+typedef int GIdx __attribute__((vector_size(16)));
+#endif
+SOA_INL GIdx lane_index(int stride) {
+  GIdx r;
+  for (int j = 0; j < W; ++j) r[j] = j * stride;
+  return r;
+}
+// base[idx[j]] of the W lanes (hardware gather where there is one)
+SOA_INL P gather_lanes(const double* base, GIdx idx) {
 #if CATHLAB_SOA_W == 8 && defined(__AVX512F__)
-  typedef int I8 __attribute__((vector_size(32)));
-  const I8 idx = I8{0, 1, 2, 3, 4, 5, 6, 7} * stride + off;
   return __builtin_ia32_gathersiv8df(P{}, base, idx, -1, 8);  // mask: all 8 lanes
 #elif CATHLAB_SOA_W == 4 && defined(__AVX2__)
-  typedef int I4 __attribute__((vector_size(16)));
-  const I4 idx = I4{0, 1, 2, 3} * stride + off;
 #if defined(__clang__)
   return __builtin_ia32_gatherd_pd256(P{}, base, idx, splat(-1.0), 8);
 #else
@@ -366,7 +373,7 @@ SOA_INL P gather_lanes(const double* base, int stride, int off) {
 #endif
 #else
   P r;
-  for (int j = 0; j < W; ++j) r[j] = base[j * stride + off];
+  for (int j = 0; j < W; ++j) r[j] = base[idx[j]];
   return r;
 #endif
 }
@@ -403,8 +410,9 @@ SOA_INL void gather_block(const Views& vw, int e0, Block& b) {
     transpose(rf, c);
     for (int i = 0; i < W; ++i) st(b.in[kFr + 3 * ((tl * W + i) % 3) + (tl * W + i) / 3], c[i]);
   }
-  ma[8] = gather_lanes(ra, 9, 8);
-  st(b.in[kFr + 8], gather_lanes(pr, vw.props_stride, vw.off_frame + 8));
+  const GIdx ip = lane_index(vw.props_stride);
+  ma[8] = gather_lanes(ra + 8, lane_index(9));
+  st(b.in[kFr + 8], gather_lanes(pr + vw.off_frame + 8, ip));
   const double* rn = ra + 9 * W;  // node e0 + W
   for (int m = 0; m < 9; ++m) {
     const int at = 3 * (m % 3) + m / 3;
@@ -415,10 +423,11 @@ SOA_INL void gather_block(const Views& vw, int e0, Block& b) {
     st(b.in[kMb + at], __builtin_shufflevector(ma[m], splat(rn[m]), 1, 2, 3, 4, 5, 6, 7, 8));
 #endif
   }
-  for (int i = 0; i < 6; ++i) st(b.in[kK + i], gather_lanes(pr, vw.props_stride, vw.off_k + 7 * i));  // K(i, i)
-  st(b.in[kK + 6], gather_lanes(pr, vw.props_stride, vw.off_k + 1 + 6 * 5));                           // K(1, 5)
-  st(b.in[kK + 7], gather_lanes(pr, vw.props_stride, vw.off_k + 2 + 6 * 4));                           // K(2, 4)
-  st(b.in[kLen], gather_lanes(pr, vw.props_stride, vw.off_length));
+  const double* k = pr + vw.off_k;
+  for (int i = 0; i < 6; ++i) st(b.in[kK + i], gather_lanes(k + 7 * i, ip));  // K(i, i)
+  st(b.in[kK + 6], gather_lanes(k + 1 + 6 * 5, ip));                           // K(1, 5)
+  st(b.in[kK + 7], gather_lanes(k + 2 + 6 * 4, ip));                           // K(2, 4)
+  st(b.in[kLen], gather_lanes(pr + vw.off_length, ip));
 }
 
 SOA_INL void gather(const Views& vw, int e0, int hi, Block& b) {
