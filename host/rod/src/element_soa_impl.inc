@@ -921,13 +921,8 @@ __attribute__((noinline)) double element_block(const Views& vw, const Block& b, 
           return Hab.m[ri - 3][ci - 3];
       };
       if constexpr (full) {
-#ifdef XM
-        put_block(dg, vw.diag + (e0 & 15) * kBlk, kBlk);
-        put_block(of, vw.off + (e0 & 15) * kBlk, kBlk);
-#else
         put_block(dg, vw.diag + e0 * kBlk, kBlk);
         put_block(of, vw.off + e0 * kBlk, kBlk);
-#endif
       } else {
         alignas(64) double h[72][W];
         put_buf(dg, h, MakeInts<36>{});
@@ -1029,15 +1024,6 @@ double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
   const bool whole = kTransposes && v.blk_stride == 36 && v.vec_stride == 6;
   gather(v, lo, hi, b[0]);
   for (int e0 = lo, k = 0; e0 < hi; e0 += W, ++k) {
-#ifdef XP
-    if (e0 + 3 * W < hi) {
-      const double* pp = v.props + static_cast<long>(e0 + 2 * W) * v.props_stride;
-      for (int i = 0; i < W * v.props_stride; i += 8) __builtin_prefetch(pp + i);
-      double* dd = v.diag + static_cast<long>(e0 + 2 * W) * v.blk_stride;
-      double* oo = v.off + static_cast<long>(e0 + 2 * W) * v.blk_stride;
-      for (int i = 0; i < W * 36; i += 8) __builtin_prefetch(dd + i, 1), __builtin_prefetch(oo + i, 1);
-    }
-#endif
     if (e0 + W < hi) gather(v, e0 + W, hi, b[(k + 1) & 1]);
     const Block& cur = b[k & 1];
     if (whole && cur.nlane == W) {
