@@ -270,22 +270,13 @@ SOA_INL void kmul(const Kpat& k, const V3& y, const V3& w, V3& fy, V3& fw) {
   fw.v[1] = k.k24 * y.v[2] + k.kd2.v[1] * w.v[1];
   fw.v[2] = k.k15 * y.v[1] + k.kd2.v[2] * w.v[2];
 }
-// k12 m and k12^T m (element.cpp)
+// k12 m (element.cpp)
 SOA_INL M3 k12_times(const Kpat& k, const M3& m) {
   M3 r;
   SOA_FOR3(c) {
     r.m[0][c] = P{};
     r.m[1][c] = k.k15 * m.m[2][c];
     r.m[2][c] = k.k24 * m.m[1][c];
-  }
-  return r;
-}
-SOA_INL M3 k12t_times(const Kpat& k, const M3& m) {
-  M3 r;
-  SOA_FOR3(c) {
-    r.m[0][c] = P{};
-    r.m[1][c] = k.k24 * m.m[2][c];
-    r.m[2][c] = k.k15 * m.m[1][c];
   }
   return r;
 }
