@@ -22,7 +22,15 @@ constexpr bool kTransposes = false;
 
 #define SOA_INL inline __attribute__((always_inline))
 
-SOA_INL P splat(double x) { return P{} + x; }
+SOA_INL P splat(double x) {  // a broadcast (P{} + x would be an add)
+#if CATHLAB_SOA_W == 4
+  return P{x, x, x, x};
+#elif CATHLAB_SOA_W == 8
+  return P{x, x, x, x, x, x, x, x};
+#else
+  return P{} + x;
+#endif
+}
 SOA_INL P ld(const double* p) {
   P r;
   __builtin_memcpy(&r, p, sizeof r);
@@ -137,8 +145,58 @@ SOA_INL M3 adat(const M3& a, const V3& d) {
   r.m[2][1] = r.m[1][2];
   return r;
 }
+SOA_INL void mirror(M3& r) {
+  r.m[1][0] = r.m[0][1];
+  r.m[2][0] = r.m[0][2];
+  r.m[2][1] = r.m[1][2];
+}
+// a^T b where it is known to be symmetric: one triangle, mirrored
+SOA_INL M3 tmul_sym(const M3& a, const M3& b) {
+  M3 r;
+  SOA_FOR3(i) for (int j = i; j < 3; ++j) r.m[i][j] = a.m[0][i] * b.m[0][j] + a.m[1][i] * b.m[1][j] + a.m[2][i] * b.m[2][j];
+  mirror(r);
+  return r;
+}
+// a m a^T for a symmetric m (both triangles set): x = a m, one triangle of x a^T
+SOA_INL M3 congr_sym(const M3& a, const M3& m) {
+  const M3 x = mul(a, m);
+  M3 r;
+  SOA_FOR3(i) for (int j = i; j < 3; ++j) r.m[i][j] = x.m[i][0] * a.m[j][0] + x.m[i][1] * a.m[j][1] + x.m[i][2] * a.m[j][2];
+  mirror(r);
+  return r;
+}
+// sym(a b): one triangle of (a b + (a b)^T) / 2
+SOA_INL M3 sym_mul(const M3& a, const M3& b) {
+  const M3 x = mul(a, b);
+  return sym(x);
+}
 SOA_INL V3 vee_skew(const M3& m) {
   return {{0.5 * (m.m[2][1] - m.m[1][2]), 0.5 * (m.m[0][2] - m.m[2][0]), 0.5 * (m.m[1][0] - m.m[0][1])}};
+}
+// m += hat(w), the off-diagonal entries only (no zero products or sums)
+SOA_INL void add_hat(M3& m, const V3& w) {
+  m.m[0][1] -= w.v[2];
+  m.m[0][2] += w.v[1];
+  m.m[1][0] += w.v[2];
+  m.m[1][2] -= w.v[0];
+  m.m[2][0] -= w.v[1];
+  m.m[2][1] += w.v[0];
+}
+// -hat(w) m: column c is m.col(c) x w
+SOA_INL M3 neg_hat_mul(const V3& w, const M3& m) {
+  M3 r;
+  SOA_FOR3(c) {
+    r.m[0][c] = w.v[2] * m.m[1][c] - w.v[1] * m.m[2][c];
+    r.m[1][c] = w.v[0] * m.m[2][c] - w.v[2] * m.m[0][c];
+    r.m[2][c] = w.v[1] * m.m[0][c] - w.v[0] * m.m[1][c];
+  }
+  return r;
+}
+// a m for an m whose row 0 is zero (k12 times something)
+SOA_INL M3 mul_row0_zero(const M3& a, const M3& m) {
+  M3 r;
+  SOA_FOR3(i) SOA_FOR3(j) r.m[i][j] = a.m[i][1] * m.m[1][j] + a.m[i][2] * m.m[2][j];
+  return r;
 }
 // hat(w) m without the zero products: column c is w x m.col(c)
 SOA_INL M3 hat_mul(const V3& w, const M3& m) {
@@ -199,33 +257,6 @@ SOA_INL void transpose(const P* r, P* c) {
 #endif
 }
 
-// lanes moved up by one, lane 0 from `in`: (in, x[0], .., x[W-2])
-SOA_INL P shift_in(P x, double in) {
-#if CATHLAB_SOA_W == 4
-  return __builtin_shufflevector(x, splat(in), 4, 0, 1, 2);
-#elif CATHLAB_SOA_W == 8
-  return __builtin_shufflevector(x, splat(in), 8, 0, 1, 2, 3, 4, 5, 6);
-#else
-  P r;
-  r[0] = in;
-  for (int j = 1; j < W; ++j) r[j] = x[j - 1];
-  return r;
-#endif
-}
-
-// 36 packs (one 6x6 block per lane, column-major entry order) to the blocks of elements
-// e0 .. e0 + W - 1: whole tiles of W entries transposed in registers and stored as vectors
-SOA_INL void store36(const P* m, double* base, int stride, int e0) {
-  constexpr int tiles = 36 / W;
-  for (int tl = 0; tl < tiles; ++tl) {
-    P c[W];
-    transpose(m + tl * W, c);
-    for (int j = 0; j < W; ++j) st(base + static_cast<long>(e0 + j) * stride + tl * W, c[j]);
-  }
-  for (int i = tiles * W; i < 36; ++i)
-    for (int j = 0; j < W; ++j) base[static_cast<long>(e0 + j) * stride + i] = m[i][j];
-}
-
 // stiffness pattern of ElementProps::k: diagonal k11 = diag(kd1), k22 = diag(kd2), K(1,5), K(2,4)
 struct Kpat {
   V3 kd1, kd2;
@@ -239,22 +270,13 @@ SOA_INL void kmul(const Kpat& k, const V3& y, const V3& w, V3& fy, V3& fw) {
   fw.v[1] = k.k24 * y.v[2] + k.kd2.v[1] * w.v[1];
   fw.v[2] = k.k15 * y.v[1] + k.kd2.v[2] * w.v[2];
 }
-// k12 m and k12^T m (element.cpp)
+// k12 m (element.cpp)
 SOA_INL M3 k12_times(const Kpat& k, const M3& m) {
   M3 r;
   SOA_FOR3(c) {
     r.m[0][c] = P{};
     r.m[1][c] = k.k15 * m.m[2][c];
     r.m[2][c] = k.k24 * m.m[1][c];
-  }
-  return r;
-}
-SOA_INL M3 k12t_times(const Kpat& k, const M3& m) {
-  M3 r;
-  SOA_FOR3(c) {
-    r.m[0][c] = P{};
-    r.m[1][c] = k.k24 * m.m[2][c];
-    r.m[2][c] = k.k15 * m.m[1][c];
   }
   return r;
 }
@@ -293,8 +315,8 @@ struct Rc {
   P c, c1, c2, s, s1, s2, b, b1, b2;
 };
 
-// per-lane input buffer layout
-enum : int { kPa = 0, kPb = 3, kMa = 6, kMb = 15, kFr = 24, kK = 33, kLen = 41, kNin = 42 };
+// per-lane input buffer layout (dp = p_b - p_a)
+enum : int { kDp = 0, kMa = 3, kMb = 12, kFr = 21, kK = 30, kLen = 38, kNin = 39 };
 
 struct Block {
   alignas(64) double in[kNin][W];
@@ -319,8 +341,93 @@ SOA_INL void gather33(const double* const* src, Block& b, int at) {
     for (int j = 0; j < W; ++j) b.in[at + 3 * (m % 3) + m / 3][j] = src[j][m];
 }
 
+// lane offsets j * stride of the hardware gathers (int32, in doubles), formed once per block
+#if CATHLAB_SOA_W == 8
+typedef int GIdx __attribute__((vector_size(32)));
+#else
+typedef int GIdx __attribute__((vector_size(16)));
+#endif
+SOA_INL GIdx lane_index(int stride) {
+  GIdx r;
+  for (int j = 0; j < W; ++j) r[j] = j * stride;
+  return r;
+}
+// base[idx[j]] of the W lanes (hardware gather where there is one)
+SOA_INL P gather_lanes(const double* base, GIdx idx) {
+#if CATHLAB_SOA_W == 8 && defined(__AVX512F__)
+  return __builtin_ia32_gathersiv8df(P{}, base, idx, -1, 8);  // mask: all 8 lanes
+#elif CATHLAB_SOA_W == 4 && defined(__AVX2__)
+#if defined(__clang__)
+  return __builtin_ia32_gatherd_pd256(P{}, base, idx, splat(-1.0), 8);
+#else
+  return __builtin_ia32_gathersiv4df(P{}, base, idx, splat(-1.0), 8);
+#endif
+#else
+  P r;
+  for (int j = 0; j < W; ++j) r[j] = base[idx[j]];
+  return r;
+#endif
+}
+
+// a whole block with the state's own layout (Eigen: node positions 3 and rotations 9 doubles
+// apart): p_b - p_a from contiguous loads (AoS) and a de-interleave, M_b as M_a one lane down
+// (node e0 + W into the top lane), the 9th entries and the element constants by gathers
+SOA_INL void gather_block(const Views& vw, int e0, Block& b) {
+  const double* p = vw.pos + 3L * e0;
+#if CATHLAB_SOA_W == 4
+  const P d0 = ld(p + 3) - ld(p), d1 = ld(p + 7) - ld(p + 4), d2 = ld(p + 11) - ld(p + 8);
+  st(b.in[kDp + 0], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 0, 3, 6, 0), d2, 0, 1, 2, 5));
+  st(b.in[kDp + 1], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 1, 4, 7, 0), d2, 0, 1, 2, 6));
+  st(b.in[kDp + 2], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 2, 5, 0, 0), d2, 0, 1, 4, 7));
+#else
+  const P d0 = ld(p + 3) - ld(p), d1 = ld(p + 11) - ld(p + 8), d2 = ld(p + 19) - ld(p + 16);
+  st(b.in[kDp + 0], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 0, 3, 6, 9, 12, 15, 0, 0), d2, 0, 1, 2,
+                                            3, 4, 5, 10, 13));
+  st(b.in[kDp + 1], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 1, 4, 7, 10, 13, 0, 0, 0), d2, 0, 1, 2,
+                                            3, 4, 8, 11, 14));
+  st(b.in[kDp + 2], __builtin_shufflevector(__builtin_shufflevector(d0, d1, 2, 5, 8, 11, 14, 0, 0, 0), d2, 0, 1, 2,
+                                            3, 4, 9, 12, 15));
+#endif
+  const double* ra = vw.rot + 9L * e0;
+  const double* pr = vw.props + static_cast<long>(e0) * vw.props_stride;
+  P ma[9];
+  for (int tl = 0; tl < 9 / W; ++tl) {
+    P r[W], rf[W], c[W];
+    for (int j = 0; j < W; ++j) {
+      r[j] = ld(ra + 9 * j + tl * W);
+      rf[j] = ld(pr + static_cast<long>(j) * vw.props_stride + vw.off_frame + tl * W);
+    }
+    transpose(r, ma + tl * W);
+    transpose(rf, c);
+    for (int i = 0; i < W; ++i) st(b.in[kFr + 3 * ((tl * W + i) % 3) + (tl * W + i) / 3], c[i]);
+  }
+  const GIdx ip = lane_index(vw.props_stride);
+  ma[8] = gather_lanes(ra + 8, lane_index(9));
+  st(b.in[kFr + 8], gather_lanes(pr + vw.off_frame + 8, ip));
+  const double* rn = ra + 9 * W;  // node e0 + W
+  for (int m = 0; m < 9; ++m) {
+    const int at = 3 * (m % 3) + m / 3;
+    st(b.in[kMa + at], ma[m]);
+#if CATHLAB_SOA_W == 4
+    st(b.in[kMb + at], __builtin_shufflevector(ma[m], splat(rn[m]), 1, 2, 3, 4));
+#else
+    st(b.in[kMb + at], __builtin_shufflevector(ma[m], splat(rn[m]), 1, 2, 3, 4, 5, 6, 7, 8));
+#endif
+  }
+  const double* k = pr + vw.off_k;
+  for (int i = 0; i < 6; ++i) st(b.in[kK + i], gather_lanes(k + 7 * i, ip));  // K(i, i)
+  st(b.in[kK + 6], gather_lanes(k + 1 + 6 * 5, ip));                           // K(1, 5)
+  st(b.in[kK + 7], gather_lanes(k + 2 + 6 * 4, ip));                           // K(2, 4)
+  st(b.in[kLen], gather_lanes(pr + vw.off_length, ip));
+}
+
 SOA_INL void gather(const Views& vw, int e0, int hi, Block& b) {
   b.nlane = (hi - e0 < W) ? hi - e0 : W;
+  if (kTransposes && b.nlane == W && vw.pos_stride == 3 && vw.rot_stride == 9) {
+    for (int j = 0; j < W; ++j) b.e[j] = e0 + j;
+    gather_block(vw, e0, b);
+    return;
+  }
   const double* ma[W];
   const double* mb[W];
   const double* fr[W];
@@ -334,10 +441,7 @@ SOA_INL void gather(const Views& vw, int e0, int hi, Block& b) {
     const double* pr = vw.props + static_cast<long>(e) * vw.props_stride;
     fr[j] = pr + vw.off_frame;
     const double* k = pr + vw.off_k;
-    SOA_FOR3(i) {
-      b.in[kPa + i][j] = pa[i];
-      b.in[kPb + i][j] = pb[i];
-    }
+    SOA_FOR3(i) b.in[kDp + i][j] = pb[i] - pa[i];
     for (int i = 0; i < 6; ++i) b.in[kK + i][j] = k[i * 7];  // K(i, i)
     b.in[kK + 6][j] = k[1 + 6 * 5];                           // K(1, 5)
     b.in[kK + 7][j] = k[2 + 6 * 4];                           // K(2, 4)
@@ -371,26 +475,8 @@ constexpr AsinSeries make_asin() {
 }
 constexpr AsinSeries kAsin = make_asin();
 
-// rotation vector of r per lane (rotation.cpp's logmap) and its squared norm; `small` if every
-// lane's angle is in the packed series range (t < 0.3). Packed when every lane has cos t > 0 and
-// sin t < 0.29: t = asin(sin t) < 0.2942, phi = (asin(s) / s) * sin-axis by the series (no
-// atan2 / sqrt per lane; for an orthonormal r it is the same angle); else logmap per lane
-SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
-  {
-    const V3 sv = vee_skew(r);
-    const P sn2 = dot(sv, sv), cs = 0.5 * (trace(r) - 1.0);
-    const Idx fast = (sn2 < 0.0841) & (cs > 0.0);
-    bool all = true;
-    for (int j = 0; j < W; ++j) all = all && fast[j] != 0;
-    if (all) {
-      P f = splat(kAsin.a[kAsinTerms - 1]);
-      for (int k = kAsinTerms - 2; k >= 0; --k) f = f * sn2 + kAsin.a[k];
-      phi = f * sv;
-      t2 = dot(phi, phi);
-      small = true;
-      return;
-    }
-  }
+// logmap_lanes per lane, out of line (its buffers and calls stay out of the block's frame)
+__attribute__((noinline)) void logmap_per_lane(const M3& r, V3& phi, P& t2, bool& small) {
   alignas(64) double rb[9][W], ph[3][W], tb[W];
   SOA_FOR3(i) SOA_FOR3(j) st(rb[3 * i + j], r.m[i][j]);
   small = true;
@@ -420,17 +506,31 @@ SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
   t2 = ld(tb);
 }
 
-// Rodrigues coefficients at t/2 (half_rotation) and the log-Jacobian k, k1 at t (from t^2)
-SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
-  if (small) {
-    const P h2 = 0.25 * t2;
-    series(kCos, h2, rc.c, rc.c1, rc.c2);
-    series(kSin, h2, rc.s, rc.s1, rc.s2);
-    series(kVers, h2, rc.b, rc.b1, rc.b2);
-    kk = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
-    k1 = 1.0 / 360.0 + t2 * (1.0 / 7560.0 + t2 * (1.0 / 201600.0 + t2 / 5987520.0));
-    return;
+// rotation vector of r per lane (rotation.cpp's logmap) and its squared norm; `small` if every
+// lane's angle is in the packed series range (t < 0.3). Packed when every lane has cos t > 0 and
+// sin t < 0.29: t = asin(sin t) < 0.2942, phi = (asin(s) / s) * sin-axis by the series (no
+// atan2 / sqrt per lane; for an orthonormal r it is the same angle); else logmap per lane
+SOA_INL void logmap_lanes(const M3& r, V3& phi, P& t2, bool& small) {
+  {
+    const V3 sv = vee_skew(r);
+    const P sn2 = dot(sv, sv), cs = 0.5 * (trace(r) - 1.0);
+    const Idx fast = (sn2 < 0.0841) & (cs > 0.0);
+    bool all = true;
+    for (int j = 0; j < W; ++j) all = all && fast[j] != 0;
+    if (all) {
+      P f = splat(kAsin.a[kAsinTerms - 1]);
+      for (int k = kAsinTerms - 2; k >= 0; --k) f = f * sn2 + kAsin.a[k];
+      phi = f * sv;
+      t2 = dot(phi, phi);
+      small = true;
+      return;
+    }
   }
+  logmap_per_lane(r, phi, t2, small);
+}
+
+// the closed forms per lane, out of line
+__attribute__((noinline)) void coeffs_per_lane(P t2, Rc& rc, P& kk, P& k1) {
   alignas(64) double o[11][W];
   for (int j = 0; j < W; ++j) {
     double r9[9], k2[2];
@@ -445,38 +545,198 @@ SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
   k1 = ld(o[10]);
 }
 
-// per-lane outputs: the element's energy, strain, gradient and the 6 distinct 3x3 blocks
-enum : int {
-  oE = 0, oS = 1, oGw = 7, oGal = 10, oGx = 13,  // grad_a = (-Gw, Gal), grad_b = (Gw, Gx) (world)
-  oHww = 16, oHaa = 22, oHbb = 28,               // symmetric: 00 01 02 11 12 22
-  oHwa = 34, oHwb = 43, oHab = 52,               // row-major
-  kNout = 61
+// Rodrigues coefficients at t/2 (half_rotation) and the log-Jacobian k, k1 at t (from t^2)
+SOA_INL void coeffs(P t2, bool small, Rc& rc, P& kk, P& k1) {
+  if (small) {
+    const P h2 = 0.25 * t2;
+    series(kCos, h2, rc.c, rc.c1, rc.c2);
+    series(kSin, h2, rc.s, rc.s1, rc.s2);
+    series(kVers, h2, rc.b, rc.b1, rc.b2);
+    kk = 1.0 / 12.0 + t2 * (1.0 / 720.0 + t2 * (1.0 / 30240.0 + t2 * (1.0 / 1209600.0 + t2 / 47900160.0)));
+    k1 = 1.0 / 360.0 + t2 * (1.0 / 7560.0 + t2 * (1.0 / 201600.0 + t2 / 5987520.0));
+    return;
+  }
+  coeffs_per_lane(t2, rc, kk, k1);
+}
+
+// compile-time index packs (no <utility> here, see the design note)
+template <class T, T... I>
+struct Seq {};
+#if defined(__clang__)
+template <int N>
+using MakeInts = __make_integer_seq<Seq, int, N>;
+#else
+template <int N>
+using MakeInts = Seq<int, __integer_pack(N)...>;
+#endif
+// the outputs of a block of W elements as packs, all formed in registers and stored once:
+// lane j of diag / grad is node e0 + j (h_bb and grad_b of element e0 + j - 1 from the lane
+// below, lane 0 from the previous block's lane W - 1: the carry)
+typedef double P4 __attribute__((vector_size(32)));
+typedef double P2 __attribute__((vector_size(16)));
+SOA_INL void st4(double* p, P4 v) { __builtin_memcpy(p, &v, sizeof v); }
+SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+#if CATHLAB_SOA_W == 8
+// 256-bit half / 128-bit quarter q of an 8-lane pack: by the extract instructions (which store
+// straight to memory) where GCC's generic shuffle would move the half down first (one more op)
+SOA_INL P4 half(P b, int h) {
+#if defined(__AVX512F__)
+  return h == 0 ? __builtin_shufflevector(b, b, 0, 1, 2, 3) : __builtin_ia32_extractf64x4_mask(b, 1, P4{}, -1);
+#else
+  return h == 0 ? __builtin_shufflevector(b, b, 0, 1, 2, 3) : __builtin_shufflevector(b, b, 4, 5, 6, 7);
+#endif
+}
+SOA_INL P2 quarter2(P b) {
+#if defined(__AVX512F__)
+  typedef float F16 __attribute__((vector_size(64)));
+  typedef float F4 __attribute__((vector_size(16)));
+  F16 f;
+  __builtin_memcpy(&f, &b, sizeof f);
+  const F4 q = __builtin_ia32_extractf32x4_mask(f, 2, F4{}, -1);
+  P2 r;
+  __builtin_memcpy(&r, &q, sizeof r);
+  return r;
+#else
+  return __builtin_shufflevector(b, b, 4, 5);
+#endif
+}
+#endif
+
+// (prev[W-1], cur[0], .., cur[W-2]): the lane below, lane 0 from the previous block
+SOA_INL P lane_below(P cur, P prev) {
+#if CATHLAB_SOA_W == 4
+  return __builtin_shufflevector(cur, prev, 7, 0, 1, 2);
+#elif CATHLAB_SOA_W == 8
+  return __builtin_shufflevector(cur, prev, 15, 0, 1, 2, 3, 4, 5, 6);
+#else
+  P r;
+  r[0] = prev[W - 1];
+  for (int j = 1; j < W; ++j) r[j] = cur[j - 1];
+  return r;
+#endif
+}
+
+// N entries of every lane, r[i] = entry i of the W lanes, to dst + j * stride + i (lane j):
+// the first rounds of the W x W transpose in registers, the last one done by the stores
+// (half-width stores of each half instead of a third round of full-width shuffles)
+template <int N>
+SOA_INL void put_lanes(const P* r, double* dst, long stride) {
+#if CATHLAB_SOA_W == 4
+  static_assert(N == 6 || N == 4 || N == 2);
+  if constexpr (N == 6) {
+    put_lanes<4>(r, dst, stride);
+    put_lanes<2>(r + 4, dst + 4, stride);
+    return;
+  }
+  const P t0 = __builtin_shufflevector(r[0], r[1], 0, 4, 2, 6), t1 = __builtin_shufflevector(r[0], r[1], 1, 5, 3, 7);
+  if constexpr (N == 4) {
+    const P t2 = __builtin_shufflevector(r[2], r[3], 0, 4, 2, 6), t3 = __builtin_shufflevector(r[2], r[3], 1, 5, 3, 7);
+    // lane 0 = (t0.lo, t2.lo), 1 = (t1.lo, t3.lo), 2 = (t0.hi, t2.hi), 3 = (t1.hi, t3.hi)
+    st2(dst, __builtin_shufflevector(t0, t0, 0, 1));
+    st2(dst + 2, __builtin_shufflevector(t2, t2, 0, 1));
+    st2(dst + stride, __builtin_shufflevector(t1, t1, 0, 1));
+    st2(dst + stride + 2, __builtin_shufflevector(t3, t3, 0, 1));
+    st2(dst + 2 * stride, __builtin_shufflevector(t0, t0, 2, 3));
+    st2(dst + 2 * stride + 2, __builtin_shufflevector(t2, t2, 2, 3));
+    st2(dst + 3 * stride, __builtin_shufflevector(t1, t1, 2, 3));
+    st2(dst + 3 * stride + 2, __builtin_shufflevector(t3, t3, 2, 3));
+  } else {
+    st2(dst, __builtin_shufflevector(t0, t0, 0, 1));
+    st2(dst + stride, __builtin_shufflevector(t1, t1, 0, 1));
+    st2(dst + 2 * stride, __builtin_shufflevector(t0, t0, 2, 3));
+    st2(dst + 3 * stride, __builtin_shufflevector(t1, t1, 2, 3));
+  }
+#elif CATHLAB_SOA_W == 8
+  static_assert(N == 8 || N == 6 || N == 4);
+  // round 1: a[2p + e] = entries 2p, 2p + 1 interleaved (lanes e, e + 2, ..); round 2:
+  // b[m] = entries 0..3 of lane m (low half) and of lane m + 4 (high half), b[4 + m] entries 4..7
+  P a[8], b[8];
+  constexpr int np = (N + 1) / 2;
+  for (int p = 0; p < np; ++p) {
+    a[2 * p] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 0, 8, 2, 10, 4, 12, 6, 14);
+    a[2 * p + 1] = __builtin_shufflevector(r[2 * p], r[2 * p + 1], 1, 9, 3, 11, 5, 13, 7, 15);
+  }
+  for (int q = 0; q < (N > 4 ? 2 : 1); ++q)
+    for (int e = 0; e < 2; ++e) {
+      const P lo = a[4 * q + e], hi = (4 * q + 2 + e < 2 * np) ? a[4 * q + 2 + e] : lo;
+      b[4 * q + e] = __builtin_shufflevector(lo, hi, 0, 1, 8, 9, 4, 5, 12, 13);
+      b[4 * q + 2 + e] = __builtin_shufflevector(lo, hi, 2, 3, 10, 11, 6, 7, 14, 15);
+    }
+  for (int m = 0; m < 4; ++m) {
+    double* d0 = dst + m * stride;
+    double* d1 = dst + (m + 4) * stride;
+    st4(d0, half(b[m], 0));
+    st4(d1, half(b[m], 1));
+    if constexpr (N == 8) {
+      st4(d0 + 4, half(b[4 + m], 0));
+      st4(d1 + 4, half(b[4 + m], 1));
+    } else if constexpr (N == 6) {
+      st2(d0 + 4, __builtin_shufflevector(b[4 + m], b[4 + m], 0, 1));
+      st2(d1 + 4, quarter2(b[4 + m]));
+    }
+  }
+#else
+  for (int j = 0; j < W; ++j)
+    for (int i = 0; i < N; ++i) dst[j * stride + i] = r[i][j];
+#endif
+}
+
+// compile-time indices for the 36 entries of a 6x6 block (entries formed as they are stored)
+template <int I>
+struct Ic {
+  static constexpr int v = I;
+};
+// entries T0 .. T0 + N - 1 of f (column-major 6x6) to the W lanes' blocks at dst + j * stride
+template <int T0, int N, class F, int... I>
+SOA_INL void put_tile(const F& f, double* dst, long stride, Seq<int, I...>) {
+  const P r[] = {f(Ic<T0 + I>{})...};
+  put_lanes<N>(r, dst + T0, stride);
+}
+template <class F>
+SOA_INL void put_block(const F& f, double* dst, long stride) {
+  if constexpr (W == 4) {
+    put_tile<0, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<4, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<8, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<12, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<16, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<20, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<24, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<28, 4>(f, dst, stride, MakeInts<4>{});
+    put_tile<32, 4>(f, dst, stride, MakeInts<4>{});
+  } else {
+    put_tile<0, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<8, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<16, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<24, 8>(f, dst, stride, MakeInts<8>{});
+    put_tile<32, 4>(f, dst, stride, MakeInts<4>{});
+  }
+}
+// the same entries to a lane-major buffer (partial blocks, and ISAs without the transposes)
+template <class F, int... I>
+SOA_INL void put_buf(const F& f, double (*o)[W], Seq<int, I...>) {
+  (st(o[I], f(Ic<I>{})), ...);
+}
+
+// element e0 - 1's h_bb parts and grad_b as the previous block's packs (lane W - 1): diag[e]
+// and grad[e] are stored once, as h_bb(e-1) + h_aa(e), the sums assemble made when it
+// assigned and then added in memory
+struct Carry {
+  P hww[6], hbb[6];  // symmetric, upper triangle row by row
+  P mux[9];          // row-major
+  P gw[3], gx[3];
 };
 constexpr int kSymIdx[3][3] = {{0, 1, 2}, {1, 3, 4}, {2, 4, 5}};
 
-SOA_INL void st_sym(double (*o)[W], int at, const M3& m) {
-  st(o[at + 0], m.m[0][0]);
-  st(o[at + 1], m.m[0][1]);
-  st(o[at + 2], m.m[0][2]);
-  st(o[at + 3], m.m[1][1]);
-  st(o[at + 4], m.m[1][2]);
-  st(o[at + 5], m.m[2][2]);
-}
-SOA_INL void st33(double (*o)[W], int at, const M3& m) { SOA_FOR3(r) SOA_FOR3(c) st(o[at + 3 * r + c], m.m[r][c]); }
-SOA_INL void st3(double (*o)[W], int at, const V3& v) { SOA_FOR3(i) st(o[at + i], v.v[i]); }
-
-// element e-1's h_bb and grad_b, not yet written: diag[e] and grad[e] are stored once, as
-// (h_bb(e-1) + h_aa(e)), the sums assemble made when it assigned and then added in memory
-struct Carry {
-  double hbb[36];
-  double gb[6];
-};
-
-template <bool kMid, bool kHess>
-SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
+// kFull: a whole block in Eigen's layout (Mat6, Vec6; the caller checks), stored by the
+// transposes with constant strides (every lane's address a displacement from one base register);
+// else the lane-major buffers and scalar stores. Each variant is its own function so that its
+// frame (spill slots) stays small: short displacements, shorter instructions.
+template <bool kMid, bool kHess, bool kFull>
+__attribute__((noinline)) double element_block(const Views& vw, const Block& b, Carry& cy) {
   const M3 A = mul(ld33(b, kMa), ld33(b, kFr));
   const M3 Bm = mul(ld33(b, kMb), ld33(b, kFr));
-  const V3 u = tmv(A, ld3(b, kPb) - ld3(b, kPa));
+  const V3 u = tmv(A, ld3(b, kDp));
   const M3 r = tmul(A, Bm);
   const P len = ld(b.in[kLen]);
   const Kpat K = ldk(b);
@@ -496,7 +756,8 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
       // p = hat(fw) r^T / 2, h_xx = sym(p) - tr(p) I
       const M3 p = 0.5 * hat_mul(fw, transpose(r));
       mux = k12_times(K, swx);
-      mxx = tmul(swx, diag_mul(K.kd2, swx)) + sym(p);
+      // symmetric: swx^T kd2 swx + sym(p) - tr(p) I (one triangle)
+      mxx = adat(transpose(swx), K.kd2) + sym(p);
       add_diag(mxx, -trace(p));
       Muu = adat(A, K.kd1);
     }
@@ -511,148 +772,176 @@ SOA_INL double element_block(const Views& vw, const Block& b, Carry& cy) {
     const V3 psi = splat(-0.5) * phi;
     // half rotation e = exp([psi]), eu = e u, jpsi = d(e u)/dpsi
     const P pp2 = dot(psi, psi);
-    M3 e = rc.s * hat(psi) + rc.b * outer(psi, psi);
+    M3 e = rc.b * outer(psi, psi);
+    add_hat(e, rc.s * psi);
     add_diag(e, 1.0 - rc.b * pp2);
     const V3 eu = mv(e, u);
+    if constexpr (kHess) Muu = adat(mult(A, e), K.kd1);  // (A e^T) diag(kd1) (A e^T)^T
     y = eu;
     y.v[0] -= len;
     w = phi;
     kmul(K, y, w, fy, fw);
     const V3 pxu = cross(psi, u);
     const P pu = dot(psi, u);
-    M3 jpsi = rc.c1 * outer(u, psi) + rc.s1 * outer(pxu, psi) - rc.s * hat(u) + (rc.b1 * pu) * outer(psi, psi) +
-              rc.b * outer(psi, u);
-    add_diag(jpsi, rc.b * pu);
+    // dy/dphi = -jpsi / 2, jpsi = d(e u)/dpsi =
+    // (c1 u + s1 psi x u + b1 (psi.u) psi) psi^T + b psi u^T - s [u] + b (psi.u) I
+    M3 dy = outer(-0.5 * (rc.c1 * u + rc.s1 * pxu + (rc.b1 * pu) * psi), psi) + outer(psi, (-0.5 * rc.b) * u);
+    add_hat(dy, (0.5 * rc.s) * u);
+    add_diag(dy, -0.5 * (rc.b * pu));
     const P t2 = dot(phi, phi);
-    M3 jinv = kk * outer(phi, phi) - 0.5 * hat(phi);
+    M3 jinv = kk * outer(phi, phi);
+    add_hat(jinv, -0.5 * phi);
     add_diag(jinv, 1.0 - kk * t2);
-    const M3 dy = -0.5 * jpsi;  // dy/dphi
     const M3 syx = mul(dy, jinv);
     gu = tmv(e, fy);
-    gx = tmv(syx, fy) + tmv(jinv, fw);
+    // gx = syx^T fy + jinv^T fw = jinv^T gphi
+    const V3 gphi = fw + tmv(dy, fy);
+    gx = tmv(jinv, gphi);
     if constexpr (kHess) {
-      // Hessians of fy . exp([psi]) u (half_rotation_hessian)
-      const M3 pp = outer(psi, psi);
+      // Hessians of fy . exp([psi]) u (half_rotation_hessian), hpp symmetric:
+      // hpp = psi v^T + v psi^T + b (u fy^T + fy u^T) + dd I, v = s1 u x fy + b1 q + (al / 2) psi
       const V3 uxf = cross(u, fy);
       const P fu = dot(fy, u), pw = dot(psi, uxf), pf = dot(psi, fy);
       const V3 q = pf * u + pu * fy;
-      M3 hpp = (fu * rc.c2 + pw * rc.s2 + (pu * pf) * rc.b2) * pp + rc.s1 * (outer(psi, uxf) + outer(uxf, psi)) +
-               rc.b1 * (outer(psi, q) + outer(q, psi)) + rc.b * (outer(u, fy) + outer(fy, u));
-      add_diag(hpp, fu * rc.c1 + pw * rc.s1 + (pu * pf) * rc.b1);
-      M3 hpu = rc.c1 * outer(psi, fy) + rc.s1 * outer(psi, cross(fy, psi)) - rc.s * hat(fy) + (rc.b1 * pf) * pp +
-               rc.b * outer(fy, psi);
-      add_diag(hpu, rc.b * pf);
-      const V3 gphi = fw + tmv(dy, fy);
+      const P al = fu * rc.c2 + pw * rc.s2 + (pu * pf) * rc.b2;
+      const P dd = fu * rc.c1 + pw * rc.s1 + (pu * pf) * rc.b1;
+      // hphiphi = hpp / 4, the 1/4 taken into v, b u and dd
+      const V3 v4 = 0.25 * (rc.s1 * uxf + rc.b1 * q + (0.5 * al) * psi);
+      const V3 z4 = (0.25 * rc.b) * u;
+      M3 hff;
+      SOA_FOR3(i) for (int j = i; j < 3; ++j) hff.m[i][j] = psi.v[i] * v4.v[j] + v4.v[i] * psi.v[j] + z4.v[i] * fy.v[j] + fy.v[i] * z4.v[j];
+      SOA_FOR3(i) hff.m[i][i] += 0.25 * dd;
+      mirror(hff);
+      // hphiu = -hpu / 2, hpu = psi (c1 fy + s1 fy x psi + b1 pf psi)^T + b fy psi^T - s [fy] + b pf I
+      M3 hphiu = outer(psi, -0.5 * (rc.c1 * fy + rc.s1 * cross(fy, psi) + (rc.b1 * pf) * psi)) +
+                 outer(fy, (-0.5 * rc.b) * psi);
+      add_hat(hphiu, (0.5 * rc.s) * fy);
+      add_diag(hphiu, -0.5 * (rc.b * pf));
       // dinvjac(phi, gphi) = -hat(g)/2 + k (pg I + phi g^T - 2 g phi^T) + k1 (phi pg - t2 g) phi^T
       const P pg = dot(phi, gphi);
-      M3 dj = kk * (outer(phi, gphi) - 2.0 * outer(gphi, phi)) + k1 * outer(pg * phi - t2 * gphi, phi) -
-              0.5 * hat(gphi);
+      M3 dj = outer(kk * phi, gphi) + outer(k1 * (pg * phi - t2 * gphi) - (2.0 * kk) * gphi, phi);
+      add_hat(dj, -0.5 * gphi);
       add_diag(dj, kk * pg);
-      const M3 hxx = tmul(jinv, mul(0.25 * hpp, jinv)) + 0.5 * hat(tmv(jinv, gphi)) + mul(dj, jinv);
-      // h_ux = hphiu^T jinv with hphiu = -hpu / 2 (and hphiphi = hpp / 4 above)
-      const M3 hux = tmul(-0.5 * hpu, jinv);
-      const M3 t1 = diag_mul(K.kd1, syx) + k12_times(K, jinv);
+      // sym(h_xx) = jinv^T hphiphi jinv + sym(dj jinv) (the term hat(jinv^T gphi) / 2 of h_xx
+      // is skew: no part of sym)
+      const M3 hxs = congr_sym(transpose(jinv), hff) + sym_mul(dj, jinv);
+      // h_ux = hphiu^T jinv
+      const M3 hux = tmul(hphiu, jinv);
+      M3 t1 = diag_mul(K.kd1, syx), t2k = diag_mul(K.kd2, jinv);  // + k12 jinv, + k12^T syx
+      SOA_FOR3(c) {
+        t1.m[1][c] += K.k15 * jinv.m[2][c];
+        t1.m[2][c] += K.k24 * jinv.m[1][c];
+        t2k.m[1][c] += K.k24 * syx.m[2][c];
+        t2k.m[2][c] += K.k15 * syx.m[1][c];
+      }
       mux = tmul(e, t1) + hux;
-      mxx = tmul(syx, t1) + tmul(jinv, k12t_times(K, syx) + diag_mul(K.kd2, jinv)) + sym(hxx);
-      Muu = adat(mult(A, e), K.kd1);  // (A e^T) diag(kd1) (A e^T)^T
+      // S^T K S (symmetric, one triangle) + sym(h_xx)
+      mxx = tmul_sym(syx, t1) + tmul_sym(jinv, t2k) + hxs;
     }
   }
 
-  alignas(64) double o[kNout][W];
+  const P energy = 0.5 * (y.v[0] * fy.v[0] + y.v[1] * fy.v[1] + y.v[2] * fy.v[2] + w.v[0] * fw.v[0] +
+                          w.v[1] * fw.v[1] + w.v[2] * fw.v[2]);
+  constexpr long kBlk = 36, kVec = 6;
+  constexpr bool full = kFull;
+  const long e0 = b.e[0];
+  alignas(64) double o[13][W];  // partial block: energy, strain, node gradient by lane
   {
-    const P energy = 0.5 * (y.v[0] * fy.v[0] + y.v[1] * fy.v[1] + y.v[2] * fy.v[2] + w.v[0] * fw.v[0] +
-                            w.v[1] * fw.v[1] + w.v[2] * fw.v[2]);
-    st(o[oE], energy);
-    st3(o, oS, y);
-    st3(o, oS + 3, w);
-  }
-  // layer 1 in world: g_w = gu, g_alpha = gu x u - gx, g_beta = gx
-  const V3 guw = mv(A, gu), gxw = mv(A, gx);
-  st3(o, oGw, guw);
-  st3(o, oGal, mv(A, cross(gu, u) - gx));
-  st3(o, oGx, gxw);
-  if constexpr (kHess) {
-    const M3 Mux = mult(mul(A, mux), A);
-    const M3 Mxx = mult(mul(A, mxx), A);
-    const V3 uw = mv(A, u);
-    const M3 Q = mul_hat(Muu, uw);      // Muu U
-    const M3 Pm = -1.0 * hat_mul(uw, Mux);  // U^T Mux
-    const M3 Hwa = Q - Mux - hat(guw);
-    M3 Haa = sym(-1.0 * hat_mul(uw, Q) - Pm - transpose(Pm) + Mxx) + 0.5 * (outer(guw, uw) + outer(uw, guw));
-    add_diag(Haa, -dot(gu, u));
-    const M3 Hab = Pm - Mxx + 0.5 * hat(gxw);
-    if (kTransposes && b.nlane == W) {
-      // whole block: the three 6x6 blocks per lane built as packs, diag[e] = h_bb(e-1) + h_aa(e)
-      // with h_bb(e-1) from the lane below (lane 0: the carry), transposed to the elements
-      const M3 Hbb = sym(Mxx);
-      P am[36], om[36], bm[36], dm[36];
-      SOA_FOR3(c) SOA_FOR3(rr) {
-        const int lo3 = rr < c ? rr : c, hi3 = rr < c ? c : rr;  // symmetric blocks: upper triangle
-        const P hww = Muu.m[lo3][hi3];
-        am[rr + 6 * c] = hww;
-        am[rr + 6 * (c + 3)] = -Hwa.m[rr][c];
-        am[rr + 3 + 6 * c] = -Hwa.m[c][rr];
-        am[rr + 3 + 6 * (c + 3)] = Haa.m[lo3][hi3];
-        om[rr + 6 * c] = -hww;
-        om[rr + 6 * (c + 3)] = -Mux.m[rr][c];
-        om[rr + 3 + 6 * c] = Hwa.m[c][rr];
-        om[rr + 3 + 6 * (c + 3)] = Hab.m[rr][c];
-        bm[rr + 6 * c] = hww;
-        bm[rr + 6 * (c + 3)] = Mux.m[rr][c];
-        bm[rr + 3 + 6 * c] = Mux.m[c][rr];
-        bm[rr + 3 + 6 * (c + 3)] = Hbb.m[lo3][hi3];
-      }
-      for (int i = 0; i < 36; ++i) {
-        dm[i] = shift_in(bm[i], cy.hbb[i]) + am[i];
-        cy.hbb[i] = bm[i][W - 1];
-      }
-      store36(dm, vw.diag, vw.blk_stride, b.e[0]);
-      store36(om, vw.off, vw.blk_stride, b.e[0]);
-    } else {
-      st_sym(o, oHww, Muu);
-      st_sym(o, oHaa, Haa);
-      st_sym(o, oHbb, sym(Mxx));
-      st33(o, oHwa, Hwa);
-      st33(o, oHwb, Mux);
-      st33(o, oHab, Hab);
-    }
-  }
-
-  // scatter in element order (the sums of element_eval + assemble)
-  double esum = 0.0;
-  for (int j = 0; j < b.nlane; ++j) {
-    const int e = b.e[j];
-    esum += o[oE][j];
-    vw.energy[e] = o[oE][j];
-    double* sv = vw.strain + static_cast<long>(e) * vw.vec_stride;
-    for (int i = 0; i < 6; ++i) sv[i] = o[oS + i][j];
-    double* ga = vw.grad + static_cast<long>(e) * vw.vec_stride;
+    // layer 1 in world: g_w = gu, g_alpha = gu x u - gx, g_beta = gx; node e0 + j's gradient
+    // is grad_b(e0 + j - 1) + grad_a(e0 + j), grad_a = (-g_w, g_alpha), grad_b = (g_w, g_beta)
+    const V3 guw = mv(A, gu), gxw = mv(A, gx);
+    const V3 gal = mv(A, cross(gu, u) - gx);
+    P g[6];
     SOA_FOR3(i) {
-      ga[i] = cy.gb[i] - o[oGw + i][j];
-      ga[i + 3] = cy.gb[i + 3] + o[oGal + i][j];
-      cy.gb[i] = o[oGw + i][j];
-      cy.gb[i + 3] = o[oGx + i][j];
+      g[i] = lane_below(guw.v[i], cy.gw[i]) - guw.v[i];
+      g[i + 3] = lane_below(gxw.v[i], cy.gx[i]) + gal.v[i];
     }
-    if (kHess && !(kTransposes && b.nlane == W)) {
-      double* da = vw.diag + static_cast<long>(e) * vw.blk_stride;
-      double* of = vw.off + static_cast<long>(e) * vw.blk_stride;
-      SOA_FOR3(c) SOA_FOR3(rr) {
-        const double hww = o[oHww + kSymIdx[rr][c]][j];
-        const double hwa = o[oHwa + 3 * rr + c][j], hwa_t = o[oHwa + 3 * c + rr][j];
-        const double hwb = o[oHwb + 3 * rr + c][j], hwb_t = o[oHwb + 3 * c + rr][j];
-        da[rr + 6 * c] = cy.hbb[rr + 6 * c] + hww;
-        da[rr + 6 * (c + 3)] = cy.hbb[rr + 6 * (c + 3)] - hwa;
-        da[rr + 3 + 6 * c] = cy.hbb[rr + 3 + 6 * c] - hwa_t;
-        da[rr + 3 + 6 * (c + 3)] = cy.hbb[rr + 3 + 6 * (c + 3)] + o[oHaa + kSymIdx[rr][c]][j];
-        of[rr + 6 * c] = -hww;
-        of[rr + 6 * (c + 3)] = -hwb;
-        of[rr + 3 + 6 * c] = hwa_t;
-        of[rr + 3 + 6 * (c + 3)] = o[oHab + 3 * rr + c][j];
-        cy.hbb[rr + 6 * c] = hww;
-        cy.hbb[rr + 6 * (c + 3)] = hwb;
-        cy.hbb[rr + 3 + 6 * c] = hwb_t;
-        cy.hbb[rr + 3 + 6 * (c + 3)] = o[oHbb + kSymIdx[rr][c]][j];
+    const P s[6] = {y.v[0], y.v[1], y.v[2], w.v[0], w.v[1], w.v[2]};
+    if constexpr (full) {
+      st(vw.energy + e0, energy);
+      put_lanes<6>(s, vw.strain + e0 * kVec, kVec);
+      put_lanes<6>(g, vw.grad + e0 * kVec, kVec);
+    } else {
+      st(o[0], energy);
+      for (int i = 0; i < 6; ++i) st(o[1 + i], s[i]), st(o[7 + i], g[i]);
+    }
+    SOA_FOR3(i) cy.gw[i] = guw.v[i], cy.gx[i] = gxw.v[i];
+    if constexpr (kHess) {
+      const M3 Mux = mult(kMid ? mul(A, mux) : mul_row0_zero(A, mux), A);
+      const M3 Mxx = congr_sym(A, mxx);  // mxx is symmetric (both variants)
+      const V3 uw = mv(A, u);
+      const M3 Q = mul_hat(Muu, uw);          // Muu U
+      const M3 Pm = neg_hat_mul(uw, Mux);  // U^T Mux
+      M3 Hwa = Q - Mux;
+      add_hat(Hwa, -guw);
+      // Haa = U^T Q - Pm - Pm^T + Mxx + (g u^T + u g^T) / 2 - (g.u) I, symmetric: one triangle
+      // ((U^T Q)_ij = (Q.col(j) x uw)_i)
+      M3 Haa;
+      const V3 hg = 0.5 * guw;
+      SOA_FOR3(i) for (int j = i; j < 3; ++j) {
+        const P uq = uw.v[(i + 2) % 3] * Q.m[(i + 1) % 3][j] - uw.v[(i + 1) % 3] * Q.m[(i + 2) % 3][j];
+        Haa.m[i][j] = uq - (Pm.m[i][j] + Pm.m[j][i]) + Mxx.m[i][j] + (hg.v[i] * uw.v[j] + uw.v[i] * hg.v[j]);
       }
+      add_diag(Haa, -dot(gu, u));
+      mirror(Haa);
+      M3 Hab = Pm - Mxx;
+      add_hat(Hab, 0.5 * gxw);
+      const M3& Hbb = Mxx;  // symmetric by construction
+      // entry i (column-major) of diag[e] = h_bb(e-1) + h_aa(e) and of off[e] = h_ab(e), with
+      // h_aa = [Hww -Hwa; -Hwa^T Haa], h_ab = [-Hww -Hwb; Hwa^T Hab], h_bb = [Hww Hwb; Hwb^T Hbb],
+      // Hww = Muu, Hwb = Mux; symmetric 3x3 blocks read from their upper triangle
+      auto dg = [&](auto ic) -> P {
+        constexpr int i = decltype(ic)::v, ri = i % 6, ci = i / 6;
+        constexpr int lo = ri < ci ? ri : ci, hi = ri < ci ? ci : ri;
+        if constexpr (hi < 3)
+          return lane_below(Muu.m[lo][hi], cy.hww[kSymIdx[lo][hi]]) + Muu.m[lo][hi];
+        else if constexpr (lo >= 3)
+          return lane_below(Hbb.m[lo - 3][hi - 3], cy.hbb[kSymIdx[lo - 3][hi - 3]]) + Haa.m[lo - 3][hi - 3];
+        else
+          return lane_below(Mux.m[lo][hi - 3], cy.mux[3 * lo + hi - 3]) - Hwa.m[lo][hi - 3];
+      };
+      auto of = [&](auto ic) -> P {
+        constexpr int i = decltype(ic)::v, ri = i % 6, ci = i / 6;
+        if constexpr (ri < 3 && ci < 3)
+          return -Muu.m[ri < ci ? ri : ci][ri < ci ? ci : ri];
+        else if constexpr (ri < 3)
+          return -Mux.m[ri][ci - 3];
+        else if constexpr (ci < 3)
+          return Hwa.m[ci][ri - 3];
+        else
+          return Hab.m[ri - 3][ci - 3];
+      };
+      if constexpr (full) {
+        put_block(dg, vw.diag + e0 * kBlk, kBlk);
+        put_block(of, vw.off + e0 * kBlk, kBlk);
+      } else {
+        alignas(64) double h[72][W];
+        put_buf(dg, h, MakeInts<36>{});
+        put_buf(of, h + 36, MakeInts<36>{});
+        for (int j = 0; j < b.nlane; ++j) {
+          double* da = vw.diag + static_cast<long>(b.e[j]) * vw.blk_stride;
+          double* of_ = vw.off + static_cast<long>(b.e[j]) * vw.blk_stride;
+          for (int i = 0; i < 36; ++i) da[i] = h[i][j], of_[i] = h[36 + i][j];
+        }
+      }
+      SOA_FOR3(rr) SOA_FOR3(c) {
+        cy.mux[3 * rr + c] = Mux.m[rr][c];
+        if (rr <= c) cy.hww[kSymIdx[rr][c]] = Muu.m[rr][c], cy.hbb[kSymIdx[rr][c]] = Hbb.m[rr][c];
+      }
+    }
+  }
+  // energies summed in element order
+  double esum = 0.0;
+  if constexpr (full) {
+    for (int j = 0; j < W; ++j) esum += energy[j];
+  } else {
+    for (int j = 0; j < b.nlane; ++j) {
+      const long e = b.e[j];
+      esum += o[0][j];
+      vw.energy[e] = o[0][j];
+      double* sv = vw.strain + e * vw.vec_stride;
+      double* gv = vw.grad + e * vw.vec_stride;
+      for (int i = 0; i < 6; ++i) sv[i] = o[1 + i][j], gv[i] = o[7 + i][j];
     }
   }
   return esum;
@@ -664,7 +953,7 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
   gather(vw, e0, hi, b);
   const M3 A = mul(ld33(b, kMa), ld33(b, kFr));
   const M3 Bm = mul(ld33(b, kMb), ld33(b, kFr));
-  const V3 u = tmv(A, ld3(b, kPb) - ld3(b, kPa));
+  const V3 u = tmv(A, ld3(b, kDp));
   const M3 r = tmul(A, Bm);
   const P len = ld(b.in[kLen]);
   const Kpat K = ldk(b);
@@ -693,7 +982,8 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
       bb = ld(o[1]);
     }
     const V3 psi = splat(-0.5) * w;
-    M3 e = s * hat(psi) + bb * outer(psi, psi);
+    M3 e = bb * outer(psi, psi);
+    add_hat(e, s * psi);
     add_diag(e, 1.0 - bb * dot(psi, psi));
     y = mv(e, u);
   }
@@ -710,30 +1000,50 @@ SOA_INL double energy_block(const Views& vw, int e0, int hi) {
 
 double assemble(const Views& v, int midpoint, int lo, int hi, int hessian) {
   double e = 0.0;
-  Carry cy;
-  const double* g0 = v.grad + static_cast<long>(lo) * v.vec_stride;
-  for (int i = 0; i < 6; ++i) cy.gb[i] = g0[i];
-  if (hessian) {
-    const double* d0 = v.diag + static_cast<long>(lo) * v.blk_stride;
-    for (int i = 0; i < 36; ++i) cy.hbb[i] = d0[i];
-  }
+  // the carry starts at zero and the caller's diag[lo], grad[lo] are added at the end
+  // (x + h there instead of h added to x: the same sums)
+  Carry cy{};
+  double g0[6], d0[36];
+  double* gl = v.grad + static_cast<long>(lo) * v.vec_stride;
+  double* dl = v.diag + static_cast<long>(lo) * v.blk_stride;
+  for (int i = 0; i < 6; ++i) g0[i] = gl[i];
+  if (hessian)
+    for (int i = 0; i < 36; ++i) d0[i] = dl[i];
   // double-buffered gather: block k + 1 is gathered before block k is computed, so that its
   // vector loads never wait on the gather's scalar stores (store forwarding cannot combine them)
   Block b[2];
+  const bool whole = kTransposes && v.blk_stride == 36 && v.vec_stride == 6;
   gather(v, lo, hi, b[0]);
   for (int e0 = lo, k = 0; e0 < hi; e0 += W, ++k) {
     if (e0 + W < hi) gather(v, e0 + W, hi, b[(k + 1) & 1]);
     const Block& cur = b[k & 1];
-    if (midpoint)
-      e += hessian ? element_block<true, true>(v, cur, cy) : element_block<true, false>(v, cur, cy);
-    else
-      e += hessian ? element_block<false, true>(v, cur, cy) : element_block<false, false>(v, cur, cy);
+    if (whole && cur.nlane == W) {
+      if (midpoint)
+        e += hessian ? element_block<true, true, true>(v, cur, cy) : element_block<true, false, true>(v, cur, cy);
+      else
+        e += hessian ? element_block<false, true, true>(v, cur, cy) : element_block<false, false, true>(v, cur, cy);
+    } else {
+      if (midpoint)
+        e += hessian ? element_block<true, true, false>(v, cur, cy) : element_block<true, false, false>(v, cur, cy);
+      else
+        e += hessian ? element_block<false, true, false>(v, cur, cy) : element_block<false, false, false>(v, cur, cy);
+    }
   }
+  // node hi: grad_b and h_bb of element hi - 1 (lane W - 1 of the last block: a partial block
+  // repeats its last element in the lanes past the end)
   double* gh = v.grad + static_cast<long>(hi) * v.vec_stride;
-  for (int i = 0; i < 6; ++i) gh[i] = cy.gb[i];
+  SOA_FOR3(i) gh[i] = cy.gw[i][W - 1], gh[i + 3] = cy.gx[i][W - 1];
+  for (int i = 0; i < 6; ++i) gl[i] += g0[i];
   if (hessian) {
     double* dh = v.diag + static_cast<long>(hi) * v.blk_stride;
-    for (int i = 0; i < 36; ++i) dh[i] = cy.hbb[i];
+    SOA_FOR3(c) SOA_FOR3(rr) {
+      const int s = kSymIdx[rr][c];
+      dh[rr + 6 * c] = cy.hww[s][W - 1];
+      dh[rr + 6 * (c + 3)] = cy.mux[3 * rr + c][W - 1];
+      dh[rr + 3 + 6 * c] = cy.mux[3 * c + rr][W - 1];
+      dh[rr + 3 + 6 * (c + 3)] = cy.hbb[s][W - 1];
+    }
+    for (int i = 0; i < 36; ++i) dl[i] += d0[i];
   }
   return e;
 }

@@ -52,8 +52,7 @@ SOA_INL P2 ld2(const double* p) {
   __builtin_memcpy(&r, p, sizeof r);
   return r;
 }
-SOA_INL void st4(double* p, P4 v) { __builtin_memcpy(p, &v, sizeof v); }
-SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
+// st4 / st2: element_soa_impl.inc (included before this file, same namespace)
 // 4 x 4 transposes inside both 256-bit halves: c[i][4h + p] = u[p][4h + i]
 SOA_INL void transpose4x2(const P* u, P* c) {
   const P t0 = __builtin_shufflevector(u[0], u[1], 0, 8, 2, 10, 4, 12, 6, 14);
@@ -126,7 +125,6 @@ SOA_INL P2 ld2(const double* p) {
   __builtin_memcpy(&r, p, sizeof r);
   return r;
 }
-SOA_INL void st2(double* p, P2 v) { __builtin_memcpy(p, &v, sizeof v); }
 SOA_INL void gather8(const double* const*, int, P*) {}
 SOA_INL void gather4(const double* const* src, int i0, P* c) {
   P r[4];
