@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cmath>
 #include <cstdlib>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <utility>
@@ -33,6 +34,20 @@ inline const Gauss& gauss_rule(int n) {
   if (n == 2) return g2;
   if (n == 3) return g3;
   return g4;
+}
+
+// every one of n doubles finite: the exponent field all ones is inf / NaN. An OR over the
+// integer words, no branch per entry (it vectorises); a separate pass, so that it does not
+// read back the loads loop's partial-vector stores (store forwarding stalls: measured +10 us
+// per 1 000-element assembly when the check was folded into that loop)
+bool all_finite(const double* x, int n) {
+  std::uint64_t bad = 0;
+  for (int i = 0; i < n; ++i) {
+    std::uint64_t b;
+    std::memcpy(&b, x + i, sizeof b);
+    bad |= ~b & 0x7ff0000000000000ull ? 0 : 1;
+  }
+  return bad == 0;
 }
 
 // element kernels: 0 scalar (element_eval), 1 sse2, 2 avx2, 3 avx512 (element_soa.hpp)
@@ -214,22 +229,17 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
       }
     }
   }
-  // nodal loads, and the finiteness of the whole gradient in the same pass: 0 * g is 0 for
-  // every finite g and NaN for inf / NaN, so one sum tells (no branch per entry)
-  Vec6 nonfinite = Vec6::Zero();
   for (int i = lo; i <= hi; ++i) {
     const Vec3 f = lf * d.force[i], t = lf * d.torque[i];
     e_load -= f.dot(pos[i]) + t.dot(spin[i]);
-    Vec6& g = d.grad[i];
-    g.head<3>() -= f;
-    g.tail<3>() -= t;
-    nonfinite += 0.0 * g;
+    d.grad[i].head<3>() -= f;
+    d.grad[i].tail<3>() -= t;
   }
   d.elastic_energy = e_el;
   d.potential_energy = e_pot;
   d.load_energy = e_load;
   const double e = e_el + e_pot + e_load;
-  if (!std::isfinite(e) || !std::isfinite(nonfinite.sum())) return std::numeric_limits<double>::infinity();
+  if (!std::isfinite(e) || !all_finite(d.grad[lo].data(), 6 * (hi - lo + 1))) return std::numeric_limits<double>::infinity();
   return e;
 }
 
