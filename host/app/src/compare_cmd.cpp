@@ -16,8 +16,8 @@
 #include "cathlab/nav/engine.hpp"
 #include "cathlab/navio/catheter_json.hpp"
 #include "cathlab/navio/script.hpp"
-#include "cathlab/vessel/error.hpp"
 #include "cathlab/vesselio/scene_json.hpp"
+#include "cli.hpp"
 #include "command.hpp"
 
 namespace cathlab::app {
@@ -43,14 +43,6 @@ std::vector<std::string> split(const std::string& s) {
   for (std::string item; std::getline(ss, item, ',');)
     if (!item.empty()) out.push_back(item);
   return out;
-}
-
-std::string read_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) throw nav::Error("compare: --script: cannot open " + path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
 }
 
 struct Row {
@@ -118,20 +110,11 @@ int compare_main(int argc, char** argv) {
   bool json = false;
   double start_mm = 20.0;
   nav::Settings settings;
-  auto num = [](const std::string& flag, const char* v) {
-    char* end = nullptr;
-    const double x = std::strtod(v, &end);
-    if (*v == '\0' || *end != '\0' || !std::isfinite(x))
-      throw nav::Error("compare: " + flag + ": '" + v + "' is not a number");
-    return x;
-  };
+  auto num = [](const std::string& flag, const char* v) { return cli_number("compare", flag, v); };
   try {
     for (int i = 0; i < argc; ++i) {
       const std::string a = argv[i];
-      auto val = [&]() -> const char* {
-        if (i + 1 >= argc) throw nav::Error("compare: " + a + " needs a value");
-        return argv[++i];
-      };
+      auto val = [&] { return cli_value("compare", argc, argv, i); };
       if (a == "--help" || a == "-h") {
         usage();
         return 0;
@@ -157,7 +140,7 @@ int compare_main(int argc, char** argv) {
       return 2;
     }
     if (const std::string e = nav::validate_settings(settings); !e.empty()) throw nav::Error("compare: " + e);
-    const std::vector<navio::Move> moves = navio::parse_script(read_file(script), script);
+    const std::vector<navio::Move> moves = navio::parse_script(cli_read_text("compare", "--script", script), script);
     std::vector<nav::CatheterDef> defs;
     for (const auto& c : catheters) defs.push_back(navio::load_catheter(c));
     std::vector<Row> rows;
@@ -206,10 +189,7 @@ int compare_main(int argc, char** argv) {
       std::printf("# %zu pairs, %d with an error or a step not ok\n", rows.size(), failed);
     }
     return failed ? 1 : 0;
-  } catch (const vessel::Error& e) {
-    std::fprintf(stderr, "%s\n", e.what());
-    return 2;
-  } catch (const std::exception& e) {
+  } catch (const std::exception& e) {  // bad arguments, files, scenes (vessel::Error is one)
     std::fprintf(stderr, "%s\n", e.what());
     return 2;
   }

@@ -14,6 +14,7 @@
 #include "cathlab/navio/script.hpp"
 #include "cathlab/vessel/error.hpp"
 #include "cathlab/vesselio/scene_json.hpp"
+#include "cli.hpp"
 #include "command.hpp"
 
 namespace cathlab::app {
@@ -37,26 +38,6 @@ void usage() {
       "  --list                 the catheter library\n");
 }
 
-double num(const char* flag, const char* v) {
-  char* end = nullptr;
-  const double x = std::strtod(v, &end);
-  if (*v == '\0' || *end != '\0') throw nav::Error(std::string("sim: ") + flag + ": '" + v + "' is not a number");
-  return x;
-}
-
-std::string read_all(const std::string& path) {
-  if (path == "-") {
-    std::stringstream ss;
-    ss << std::cin.rdbuf();
-    return ss.str();
-  }
-  std::ifstream f(path);
-  if (!f) throw nav::Error("sim: --script: cannot open " + path);
-  std::stringstream ss;
-  ss << f.rdbuf();
-  return ss.str();
-}
-
 }  // namespace
 
 int sim_main(int argc, char** argv) {
@@ -68,10 +49,8 @@ int sim_main(int argc, char** argv) {
   try {
     for (int i = 0; i < argc; ++i) {
       const std::string a = argv[i];
-      auto val = [&]() -> const char* {
-        if (i + 1 >= argc) throw nav::Error("sim: " + a + " needs a value");
-        return argv[++i];
-      };
+      auto val = [&] { return cli_value("sim", argc, argv, i); };
+      auto num = [](const char* flag, const char* v) { return cli_number("sim", flag, v); };
       if (a == "--help" || a == "-h") {
         usage();
         return 0;
@@ -132,7 +111,7 @@ int sim_main(int argc, char** argv) {
     }
     auto scene = std::make_shared<const vessel::Scene>(vessel::build_scene(vesselio::load_scene(scene_spec)));
     const nav::CatheterDef cdef = navio::load_catheter(catheter);
-    const std::vector<navio::Move> moves = navio::parse_script(read_all(script), script);
+    const std::vector<navio::Move> moves = navio::parse_script(cli_read_text("sim", "--script", script), script);
     nav::Engine eng(scene, cdef, settings);
     eng.reset(start_mm * 1e-3, roll);
     auto vname = [&](int v) { return v >= 0 ? scene->tree.vessel(v).name : std::string("-"); };
