@@ -78,8 +78,6 @@ class WallPotential final : public rod::ExternalPotential {
   // friction: the anchors of a substep from the state it starts at (d, rod: the active rod);
   // a no-op (anchors off) when mu = 0. Returns the number of anchored samples.
   int anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const;
-  // some element has friction (Model::elem_friction > 0)
-  bool has_friction() const { return mu_ > 0.0; }
   void set_alpha(double alpha) { opt_.alpha = alpha; }
   double alpha() const { return opt_.alpha; }
   mutable long long queries = 0;  // tree queries made
