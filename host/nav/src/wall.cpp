@@ -62,7 +62,9 @@ int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& r
   for (Anchor& a : anchors_) a.lam = 0.0;
   anchored_ = 0;
   if (!(mu_ > 0.0)) return 0;
-  const int ng = std::clamp(d.gauss_points, 1, 4);
+  // the count relax() gives the rod (d.gauss_points is only set there: before the first
+  // relaxation it is RodData's default, and the slots would not be the rod's samples)
+  const int ng = std::clamp(m_.settings.gauss_points, 1, 4);
   const double* xs = gauss_abscissae(ng);
   const int hi = rod.nnode() - 1;
   int anchored = 0;
