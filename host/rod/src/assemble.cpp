@@ -41,13 +41,16 @@ inline const Gauss& gauss_rule(int n) {
 // read back the loads loop's partial-vector stores (store forwarding stalls: measured +10 us
 // per 1 000-element assembly when the check was folded into that loop)
 bool all_finite(const double* x, int n) {
+  // (b & exponent) + one exponent ulp carries into the sign bit exactly when the exponent is
+  // all ones: and, add, or only (SSE2 has no 64-bit compare)
+  constexpr std::uint64_t kExp = 0x7ff0000000000000ull, kUlp = 0x0010000000000000ull;
   std::uint64_t bad = 0;
   for (int i = 0; i < n; ++i) {
     std::uint64_t b;
     std::memcpy(&b, x + i, sizeof b);
-    bad |= ~b & 0x7ff0000000000000ull ? 0 : 1;
+    bad |= (b & kExp) + kUlp;
   }
-  return bad == 0;
+  return (bad >> 63) == 0;
 }
 
 // element kernels: 0 scalar (element_eval), 1 sse2, 2 avx2, 3 avx512 (element_soa.hpp)
