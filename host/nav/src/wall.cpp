@@ -59,9 +59,10 @@ void WallPotential::add_friction(std::size_t k, const rod::Vec3& p, const rod::V
 }
 
 int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& rod) const {
+  // frictionless: nothing was ever anchored, nothing to clear (this runs every substep)
+  if (!(mu_ > 0.0)) return 0;
   for (Anchor& a : anchors_) a.lam = 0.0;
   anchored_ = 0;
-  if (!(mu_ > 0.0)) return 0;
   // the count relax() gives the rod (d.gauss_points is only set there: before the first
   // relaxation it is RodData's default, and the slots would not be the rod's samples)
   const int ng = std::clamp(m_.settings.gauss_points, 1, 4);
