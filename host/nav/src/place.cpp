@@ -111,11 +111,7 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
         for (int i = lo; i <= hi && finite; ++i) finite = d.step[i].allFinite();
         if (finite) {
           // the trivial guess in the rod's trial arrays, then compare energies
-          for (int i = f; i <= hi; ++i) {
-            d.trial_pos[i] = d.pos[i];
-            d.trial_rot[i] = d.rot[i];
-            d.trial_spin[i] = d.spin[i];
-          }
+          rod::copy_to_trial(d, f, hi);
           d.trial_pos[f] = d.clamp_pos;
           d.trial_rot[f] = d.clamp_rot;
           const rod::ExternalPotential* keep = d.potential;
@@ -128,11 +124,7 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
           const double e_placed = rod::energy_at(st.rodm, d, 1.0, d.pos, d.rot, d.spin);
           d.potential = keep;
           if (!(e_placed <= e_trivial)) {
-            for (int i = lo; i <= hi; ++i) {
-              d.pos[i] = d.trial_pos[i];
-              d.rot[i] = d.trial_rot[i];
-              d.spin[i] = d.trial_spin[i];
-            }
+            rod::take_trial(d, lo, hi);
             ++st.placement_rejects;
           }
         }

@@ -201,16 +201,7 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
     const double scale = std::abs(energy) + m.rod.force_scale * m.rod.length;
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
-      for (int i = f; i <= hi; ++i) {
-        d.trial_pos[i] = d.pos[i];
-        d.trial_rot[i] = d.rot[i];
-        d.trial_spin[i] = d.spin[i];
-      }
-      for (int i = lo; i <= hi; ++i) {
-        d.trial_pos[i] += t * d.step[i].head<3>();
-        rod::rotate_left(d.trial_rot[i], t * d.step[i].tail<3>());
-        d.trial_spin[i] += t * d.step[i].tail<3>();
-      }
+      rod::set_trial(d, f, lo, hi, t);
       wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
       double et = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
       if (robust) {
@@ -239,11 +230,7 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
       if (mu > 1e12) break;
       continue;
     }
-    for (int i = lo; i <= hi; ++i) {
-      d.pos[i] = d.trial_pos[i];
-      d.rot[i] = d.trial_rot[i];
-      d.spin[i] = d.trial_spin[i];
-    }
+    rod::take_trial(d, lo, hi);
     fresh = false;
     // a step the line search or the step limit had to cut is where the rotations lead and the
     // stiff position modes lag: from here on re-solve positions at each trial

@@ -1,6 +1,8 @@
 // data — sizing and resetting the mutable rod state.
 #include "cathlab/rod/data.hpp"
 
+#include "cathlab/rod/rotation.hpp"
+
 namespace cathlab::rod {
 
 void make_data(const RodModel& m, RodData& d) {
@@ -56,6 +58,31 @@ bool set_first_active(const RodModel& m, RodData& d, int first) {
   d.clamp_pos = d.pos[first];
   d.clamp_rot = d.rot[first];
   return true;
+}
+
+void copy_to_trial(RodData& d, int from, int hi) {
+  for (int i = from; i <= hi; ++i) {
+    d.trial_pos[i] = d.pos[i];
+    d.trial_rot[i] = d.rot[i];
+    d.trial_spin[i] = d.spin[i];
+  }
+}
+
+void set_trial(RodData& d, int from, int lo, int hi, double t) {
+  copy_to_trial(d, from, hi);
+  for (int i = lo; i <= hi; ++i) {
+    d.trial_pos[i] += t * d.step[i].head<3>();
+    rotate_left(d.trial_rot[i], t * d.step[i].tail<3>());
+    d.trial_spin[i] += t * d.step[i].tail<3>();
+  }
+}
+
+void take_trial(RodData& d, int lo, int hi) {
+  for (int i = lo; i <= hi; ++i) {
+    d.pos[i] = d.trial_pos[i];
+    d.rot[i] = d.trial_rot[i];
+    d.spin[i] = d.trial_spin[i];
+  }
 }
 
 }  // namespace cathlab::rod

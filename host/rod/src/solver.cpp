@@ -311,16 +311,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     const bool relax = s.relax_positions;
     bool accepted = false;
     for (int ls = 0; ls < 40; ++ls) {
-      for (int i = 0; i <= hi; ++i) {
-        d.trial_pos[i] = d.pos[i];
-        d.trial_rot[i] = d.rot[i];
-        d.trial_spin[i] = d.spin[i];
-      }
-      for (int i = lo; i <= hi; ++i) {
-        d.trial_pos[i] += t * d.step[i].head<3>();
-        rotate_left(d.trial_rot[i], t * d.step[i].tail<3>());
-        d.trial_spin[i] += t * d.step[i].tail<3>();
-      }
+      set_trial(d, 0, lo, hi, t);
       double et = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
       if (relax) {
         for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
@@ -367,11 +358,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       if (mu > 1e12) break;
       continue;
     }
-    for (int i = lo; i <= hi; ++i) {
-      d.pos[i] = d.trial_pos[i];
-      d.rot[i] = d.trial_rot[i];
-      d.spin[i] = d.trial_spin[i];
-    }
+    take_trial(d, lo, hi);
     last_full = (t == 1.0);
     // Levenberg-Marquardt style: an indefinite matrix whose shifted step had to be cut hard
     // asks for more shift (a smaller, better-aimed step); a full step lets the shift decay

@@ -110,6 +110,15 @@ void reset_state(const RodModel& m, RodData& d);
 // Returns false (and changes nothing) if first is outside 0 .. nnode-2.
 bool set_first_active(const RodModel& m, RodData& d, int first);
 
+// the line searches' trial state (rod::newton, nav's relaxation and placement), no allocation:
+// trial_* = pos / rot / spin on nodes from .. hi
+void copy_to_trial(RodData& d, int from, int hi);
+// the same, then moved by t * step on lo .. hi (positions added, rotations by the exact left
+// update, spin accumulated)
+void set_trial(RodData& d, int from, int lo, int hi, double t);
+// pos / rot / spin = trial_* on lo .. hi (the accepted trial)
+void take_trial(RodData& d, int lo, int hi);
+
 // elastic work-conjugate helpers for callers: world tangent/material frame of element e
 inline Mat3 element_frame(const RodModel& m, const RodData& d, int e) { return d.rot[e] * m.elem[e].frame; }
 
