@@ -1,0 +1,16 @@
+// status_text — the device's sticky status bits (RigFrame.status, DeviceInfo.status) in words,
+// for every tool that shows them (monitor, the app's HUD and session log).
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+namespace cathlab::rig {
+
+// the one-line meaning of one StatusBit, or nullptr for a bit the protocol does not define
+const char* status_bit_text(std::uint32_t bit);
+
+// "ok", or every set bit in words joined by "; " (an undefined bit as "unknown bit 0x40")
+std::string describe_status(std::uint32_t status);
+
+}  // namespace cathlab::rig
