@@ -53,8 +53,9 @@ function(cathlab_board name)
     # the board's one pin map -> constexpr header
     set(hdr ${CMAKE_BINARY_DIR}/${name}-gen/pinmap.h)
     add_custom_command(OUTPUT ${hdr}
-      COMMAND ${CMAKE_COMMAND} -DIN=${B_PINMAP} -DOUT=${hdr} -P ${CMAKE_CURRENT_SOURCE_DIR}/gen_pinmap.cmake
-      DEPENDS ${B_PINMAP} ${CMAKE_CURRENT_SOURCE_DIR}/gen_pinmap.cmake
+      COMMAND ${CMAKE_COMMAND} -DIN=${B_PINMAP} -DMECH=${ROOT}/hw-schematics/mechanics.json -DOUT=${hdr}
+              -P ${CMAKE_CURRENT_SOURCE_DIR}/gen_pinmap.cmake
+      DEPENDS ${B_PINMAP} ${ROOT}/hw-schematics/mechanics.json ${CMAKE_CURRENT_SOURCE_DIR}/gen_pinmap.cmake
       COMMENT "pinmap: ${B_PINMAP} -> pinmap.h")
     target_sources(${name} PRIVATE ${hdr})
   endif()

@@ -14,7 +14,7 @@
 namespace fake {
 
 struct Board {
-  cathlab::fw::BoardInfo info{"fake", 16, {2000, 4096}, false};
+  cathlab::fw::BoardInfo info{"fake", 16, {2000, 4096}, false, 20000, 40, 40};
   std::uint32_t uid{0x12345678u};
   bool watchdog_reset{false};
   std::uint64_t now_us{0};

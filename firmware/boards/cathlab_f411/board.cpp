@@ -232,7 +232,9 @@ void watchdog_start() {
 }
 
 const cathlab::fw::BoardInfo kInfo{pinmap::kBoard, 32,
-                                   {pinmap::kInsertionCountsPerRev, pinmap::kTwistCountsPerRev}, false};
+                                   {pinmap::kInsertionCountsPerRev, pinmap::kTwistCountsPerRev}, false,
+                                   pinmap::kInsertionWheelDiameterUm, pinmap::kTwistSleeveTeeth,
+                                   pinmap::kTwistEncoderTeeth};
 
 cathlab::fw::App g_app;
 

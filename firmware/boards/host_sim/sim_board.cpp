@@ -83,6 +83,8 @@ void validate(const SimBoardConfig& c) {
   need(c.counts_per_rev[kInsertion] > 0, "counts_per_rev[insertion]", "must be > 0");
   need(c.counts_per_rev[kTwist] > 0, "counts_per_rev[twist]", "must be > 0");
   need(c.rx_ring_bytes > 0, "rx_ring_bytes", "must be > 0");
+  need((c.twist_sleeve_teeth == 0) == (c.twist_encoder_teeth == 0), "twist_sleeve_teeth",
+       "and twist_encoder_teeth are both 0 (not reported) or both > 0");
 }
 
 SimBoard::SimBoard(SimBoardConfig cfg, TxFree tx_free, TxWrite tx_write)
@@ -94,6 +96,9 @@ SimBoard::SimBoard(SimBoardConfig cfg, TxFree tx_free, TxWrite tx_write)
   info_.counts_per_rev[kInsertion] = cfg_.counts_per_rev[kInsertion];
   info_.counts_per_rev[kTwist] = cfg_.counts_per_rev[kTwist];
   info_.bench_encoder = cfg_.bench_encoder;
+  info_.insertion_wheel_diameter_um = cfg_.insertion_wheel_diameter_um;
+  info_.twist_sleeve_teeth = cfg_.twist_sleeve_teeth;
+  info_.twist_encoder_teeth = cfg_.twist_encoder_teeth;
 }
 
 SimBoard::~SimBoard() = default;

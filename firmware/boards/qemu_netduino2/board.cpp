@@ -52,7 +52,8 @@ volatile std::uint32_t g_rx_errors = 0;
 
 cathlab::fw::App g_app;
 
-const cathlab::fw::BoardInfo kInfo{"qemu-netduino2", 16, {2000, 4096}, true};
+// a stand-in for the box: its 2000-count insertion encoder on the box's 20 mm wheel and 40:40 pulleys
+const cathlab::fw::BoardInfo kInfo{"qemu-netduino2", 16, {2000, 4096}, true, 20000, 40, 40};
 
 }  // namespace
 

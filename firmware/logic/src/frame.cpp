@@ -74,6 +74,9 @@ void App::send_info() {
   copy_str(i.board_id, board_->board_id);
   i.insertion_counts_per_rev = board_->counts_per_rev[kInsertion];
   i.twist_counts_per_rev = board_->counts_per_rev[kTwist];
+  i.insertion_wheel_diameter_um = board_->insertion_wheel_diameter_um;
+  i.twist_sleeve_teeth = board_->twist_sleeve_teeth;
+  i.twist_encoder_teeth = board_->twist_encoder_teeth;
   i.sample_rate_hz = rate_hz_;
   i.min_rate_hz = kMinRateHz;
   i.max_rate_hz = kMaxRateHz;

@@ -22,6 +22,10 @@ struct BoardInfo {
   std::uint8_t counter_bits;             // width of the hardware quadrature counters (16 or 32)
   std::uint32_t counts_per_rev[kAxes];   // quadrature counts per encoder revolution (x4)
   bool bench_encoder;                    // encoder source is the bench source driven by BenchMotion
+  // the box's mechanics, reported in DeviceInfo so the host's nominal scales need no file
+  std::uint32_t insertion_wheel_diameter_um;  // friction wheel's rolling diameter; 0 = unknown
+  std::uint32_t twist_sleeve_teeth;           // pulley on the sleeve (turns with the catheter hub)
+  std::uint32_t twist_encoder_teeth;          // pulley on the encoder shaft
 };
 
 // called from the sampling-timer interrupt once per period: t_us is the device time read in the

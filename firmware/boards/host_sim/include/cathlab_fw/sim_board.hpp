@@ -32,6 +32,9 @@ struct SimBoardConfig {
   std::string board_id{"cathlab-sim"};
   std::uint32_t counts_per_rev[kAxes]{4096, 4096};
   std::uint32_t device_uid{0x5100cafe};
+  std::uint32_t insertion_wheel_diameter_um{20000};  // the box's mechanics (hw-schematics/mechanics.json)
+  std::uint32_t twist_sleeve_teeth{40};
+  std::uint32_t twist_encoder_teeth{40};
   bool bench_encoder{false};           // encoders driven by bench_motion (the qemu bench board)
   std::size_t rx_ring_bytes{4096};     // bytes beyond it are lost and flagged (uart overrun)
 };
