@@ -54,8 +54,8 @@ function(cathlab_board name)
     set(hdr ${CMAKE_BINARY_DIR}/${name}-gen/pinmap.h)
     add_custom_command(OUTPUT ${hdr}
       COMMAND ${CMAKE_COMMAND} -DIN=${B_PINMAP} -DMECH=${ROOT}/hw-schematics/mechanics.json -DOUT=${hdr}
-              -P ${CMAKE_CURRENT_SOURCE_DIR}/gen_pinmap.cmake
-      DEPENDS ${B_PINMAP} ${ROOT}/hw-schematics/mechanics.json ${CMAKE_CURRENT_SOURCE_DIR}/gen_pinmap.cmake
+              -P ${ROOT}/cmake/gen_pinmap.cmake
+      DEPENDS ${B_PINMAP} ${ROOT}/hw-schematics/mechanics.json ${ROOT}/cmake/gen_pinmap.cmake
       COMMENT "pinmap: ${B_PINMAP} -> pinmap.h")
     target_sources(${name} PRIVATE ${hdr})
   endif()

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "cathlab/rig/box.hpp"
+
 namespace cathlab::rig {
 
 class PortError : public std::runtime_error {
@@ -56,7 +58,8 @@ class BytePort {
 // called for every (re)connect; throws PortError when the rig is not there
 using PortOpener = std::function<std::unique_ptr<BytePort>()>;
 
-constexpr int kDefaultBaud = 921600;
+// the F411 board's USART1 rate (box.hpp): a box built from this repository needs no --baud
+constexpr int kDefaultBaud = box::kBaud;
 
 // POSIX tty / pty, raw 8N1
 class PosixPort final : public BytePort {

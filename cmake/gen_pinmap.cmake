@@ -1,5 +1,6 @@
-# cmake -DIN=pinmap.json -DOUT=pinmap.h -P gen_pinmap.cmake
-# turns the board's one pin map (json, also read by the schematic check) into constexpr C++.
+# cmake -DIN=pinmap.json -DMECH=mechanics.json -DOUT=pinmap.h -P gen_pinmap.cmake
+# turns the board's one pin map (json, also read by the schematic check) and the box's mechanics into
+# constexpr C++: the firmware builds its board from it, the host takes its defaults (baud rate) from it.
 file(READ ${IN} json)
 string(JSON board GET "${json}" board)
 string(JSON npins LENGTH "${json}" pins)
