@@ -7,7 +7,7 @@ function(cathlab_test name)
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE CATHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             CATHLAB_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
+                                             CATHLAB_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "${T_LABELS}")
 endfunction()
 

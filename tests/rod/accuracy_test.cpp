@@ -1,4 +1,4 @@
-// accuracy against the exact solutions in ../shared/data/accuracy and closed forms:
+// accuracy against the exact solutions in tests/data/accuracy and closed forms:
 // tip-force elastica, pure-bending roll-up (and the paper variant's failure), Euler column
 // buckling and a post-buckled point, pure twist, twisted + bent helix. Orders are measured from
 // errors at n, 2n, 4n and printed; tolerances follow from the data and the measured orders.

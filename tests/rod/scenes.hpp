@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -37,9 +38,12 @@ inline RodModel straight_rod(int n, Variant v, double length = 1.0, double ei = 
   return m;
 }
 
-// a CSV of numbers with one comment line and one header line
+// a CSV of numbers with one comment line and one header line, from tests/data/accuracy;
+// a missing file throws (naming it) rather than leaving a test with no rows to compare
 inline std::vector<std::vector<double>> read_csv(const std::string& name) {
-  std::ifstream f(std::string(CATHLAB_REFERENCE_DIR) + "/accuracy/" + name);
+  const std::string path = std::string(CATHLAB_REFERENCE_DIR) + "/accuracy/" + name;
+  std::ifstream f(path);
+  if (!f) throw std::runtime_error(path + ": cannot read the reference table");
   std::vector<std::vector<double>> rows;
   std::string line;
   int k = 0;

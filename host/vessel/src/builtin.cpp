@@ -1,4 +1,4 @@
-// builtin — the built-in scenes. Anatomy numbers cite ../shared/data/REFERENCES.md by section
+// builtin — the built-in scenes. Anatomy numbers cite docs/references.md ("REFERENCES") by section
 // and row; values marked "assumed" are not in REFERENCES (its section 6 lists them as not found).
 #include "cathlab/vessel/builtin.hpp"
 

@@ -1,6 +1,6 @@
 // builtin — scenes made in code: the paper's Y-tube, simple test tubes, a parametric aortic arch
 // with the femoral access path, and synthetic trees of any size (for benchmarks and tests).
-// Dimensions cite rows of ../shared/data/REFERENCES.md; see docs/vessel.md for the list.
+// Dimensions cite rows of docs/references.md; see docs/vessel.md for the list.
 #pragma once
 
 #include <string>
