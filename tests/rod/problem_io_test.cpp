@@ -29,7 +29,7 @@ TEST(ProblemIo, ExamplesLoadAndSolve) {
 }
 
 TEST(ProblemIo, CantileverExampleMatchesTable) {
-  // k = 2: tip at x/L = 0.83935828, y/L = -0.49345748 (shared/data/accuracy), 32 elements
+  // k = 2: tip at x/L = 0.83935828, y/L = -0.49345748 (tests/data/accuracy), 32 elements
   Problem p;
   ASSERT_EQ(load_problem_file(kExamples + "cantilever_tip_force.json", p), "");
   RodModel m;
@@ -92,6 +92,52 @@ TEST(ProblemIo, NodeOutOfRangeAndMissingElementsAreReported) {
             "");
   EXPECT_EQ(instantiate_problem(q, m, d),
             "reference.segments[0].elements must be > 0 (or pass --elements)");
+}
+
+// a problem with one straight segment of the given section and element count, one load
+std::string instantiate_error(const std::string& section, const std::string& elements, int load_node = -1) {
+  Problem p;
+  const std::string err = parse_problem(R"({"reference": {"segments": [{"type": "straight", "length_mm": 10, )" +
+                                            elements + R"(, "section": )" + section + R"(}]},
+      "loads": {"point": [{"node": )" + std::to_string(load_node) + R"(, "force_n": [0, 1, 0]}]}})",
+                                        p);
+  if (!err.empty()) return err;
+  RodModel m;
+  RodData d;
+  return instantiate_problem(p, m, d);
+}
+
+TEST(ProblemIo, WhatCannotBeSolvedIsRefusedByName) {
+  const std::string ok = R"({"outer_diameter_mm": 1, "youngs_modulus_mpa": 100})";
+  EXPECT_EQ(instantiate_error(ok, R"("elements": 4)"), "");
+  // too many elements: refused while parsing, before anything is allocated for them
+  EXPECT_EQ(instantiate_error(ok, R"("elements": 1000000)"),
+            "reference.segments[0].elements: must be in 1.." + std::to_string(kMaxElements));
+  // a diameter whose stiffness underflows, a modulus that overflows in SI
+  const std::string tiny = instantiate_error(R"({"outer_diameter_mm": 1e-300, "youngs_modulus_mpa": 100})", R"("elements": 4)");
+  EXPECT_EQ(tiny.rfind("element 0: stiffness out of range", 0), 0u) << tiny;
+  const std::string huge = instantiate_error(R"({"outer_diameter_mm": 1, "youngs_modulus_mpa": 1e308})", R"("elements": 4)");
+  EXPECT_EQ(huge.rfind("reference.segments[0].section.youngs_modulus_mpa: too large", 0), 0u) << huge;
+  // a load on the clamped node would do nothing
+  EXPECT_EQ(instantiate_error(ok, R"("elements": 4)", 0),
+            "loads.point[0].node: 0 is the clamped node (a load there goes into the clamp): use a free node 1..4");
+  EXPECT_EQ(instantiate_error(ok, R"("elements": 4)", -5).rfind("loads.point[0].node: -5 is the clamped node", 0), 0u);
+}
+
+TEST(ProblemIo, AReferenceOfTooManyElementsIsRefusedBeforeItIsBuilt) {
+  ReferenceSpec spec;
+  Segment s;
+  s.kind = Segment::Kind::straight;
+  s.length = 1.0;
+  spec.segments.push_back(s);
+  std::vector<Vec3> nodes;
+  std::vector<Section> secs;
+  EXPECT_EQ(build_reference(spec, kMaxElements + 1, nodes, secs),
+            "elements: " + std::to_string(kMaxElements + 1) + " in all is more than one rod may have (at most " +
+                std::to_string(kMaxElements) + ")");
+  EXPECT_TRUE(nodes.empty());
+  EXPECT_EQ(build_reference(spec, 8, nodes, secs), "");
+  EXPECT_EQ(nodes.size(), 9u);
 }
 
 TEST(ProblemIo, ArcReferenceIsACircle) {

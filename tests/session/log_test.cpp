@@ -130,7 +130,9 @@ void expect_error(const std::string& text, const std::string& needle) {
 
 TEST(SessionLog, BadInputNamesLineAndField) {
   const std::string head = "cathlab-session-log 1\nscene builtin:y_tube\ncatheters straight\n";
-  expect_error("hello\n", "t.log:1");
+  expect_error("hello\n", "t.log:1: not a cathlab session log");
+  expect_error("cathlab-session-log 2\nscene builtin:y_tube\n", "t.log:1: session log version 2 is newer than this cathlab reads (version 1): update cathlab");
+  expect_error("cathlab-session-log 0\n", "t.log:1: session log version 0 is not one this cathlab reads");
   expect_error(head + "s 0 0 0 0x1p-4 zz 0 0 0 0 0\ntrajectory 0\n", "t.log:4: field 'target_twist_rad'");
   expect_error(head + "s 0 5 0 0 0 0 0 0 0 0\ntrajectory 0\n", "field 'catheter' out of range");
   expect_error(head + "s 1 0 0 0 0 0 0 0 0 0\ntrajectory 0\n", "field 'step' out of order");

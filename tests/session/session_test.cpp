@@ -12,6 +12,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
+#include "cathlab/rig/status_text.hpp"
+
 #include <chrono>
 #include <thread>
 
@@ -103,6 +107,15 @@ TEST_F(SessionE2E, FramesSummaryAndLogAreWritten) {
   }
   EXPECT_TRUE(fs::exists(res.summary_path));
   EXPECT_TRUE(fs::exists(res.log_path));
+  // the device's sticky status, in words, in the summary: a clean simulated rig reads "ok"
+  {
+    std::ifstream is(res.summary_path);
+    const auto j = nlohmann::json::parse(is);
+    ASSERT_TRUE(j.contains("rig_status"));
+    EXPECT_EQ(j["rig_status"]["bits"], res.metrics.rig_status_seen);
+    EXPECT_EQ(j["rig_status"]["words"], rig::describe_status(res.metrics.rig_status_seen));
+    EXPECT_EQ(res.metrics.rig_status_seen, 0u);
+  }
   EXPECT_GT(res.metrics.link.frames, 1000u);  // 1 kHz for > 2 s
   EXPECT_EQ(res.metrics.link.errors(), 0u);
   EXPECT_EQ(res.metrics.link.lost, 0u);
@@ -176,6 +189,17 @@ TEST_F(SessionE2E, ReplayDetectsATamperedLog) {
   cfg.png_every = 0;
   const SessionResult rep = run_replay(log, cfg);
   EXPECT_FALSE(rep.replay_matched);
+  // the verdict names the first step whose tip differs
+  EXPECT_EQ(rep.replay_first_mismatch, s.step);
+  const std::string v = replay_verdict(rep);
+  EXPECT_NE(v.find("first at step " + std::to_string(s.step) + ":"), std::string::npos) << v;
+  // only the trajectory line changed: every tip matches, and the verdict says so
+  SessionLog hash_only = read_log(run_->res.log_path);
+  hash_only.trajectory_hash ^= 1;
+  const SessionResult rep2 = run_replay(hash_only, cfg);
+  EXPECT_FALSE(rep2.replay_matched);
+  EXPECT_EQ(rep2.replay_first_mismatch, -1);
+  EXPECT_NE(replay_verdict(rep2).find("trajectory hash does not"), std::string::npos) << replay_verdict(rep2);
 }
 
 TEST(SessionConfigTest, BadFieldsAreNamed) {

@@ -81,9 +81,13 @@ TEST(Codec, DeviceInfoAndPongRoundTrip) {
   info.which_body = cathlab_rig_DeviceMessage_info_tag;
   auto& i = info.body.info;
   i.protocol_version = kProtocolVersion;
-  std::strcpy(i.firmware_version, "0.1.0-longest16");
-  std::strcpy(i.board_id, "cathlab-f411-blackpill-x");  // 24 chars: the bound minus terminator
-  i.board_id[23] = '\0';
+  // both strings at their bound (rig.options max_size, which counts the terminator)
+  static_assert(sizeof i.firmware_version == 16 && sizeof i.board_id == 24);
+  const char kVersion[] = "0.1.0-longest16";          // 15 characters + terminator = 16
+  const char kBoard[] = "cathlab-f411-blackpill-";    // 23 characters + terminator = 24
+  static_assert(sizeof kVersion == sizeof i.firmware_version && sizeof kBoard == sizeof i.board_id);
+  std::memcpy(i.firmware_version, kVersion, sizeof kVersion);
+  std::memcpy(i.board_id, kBoard, sizeof kBoard);
   i.insertion_counts_per_rev = 4096;
   i.twist_counts_per_rev = 2400;
   i.sample_rate_hz = 1000;
@@ -92,6 +96,9 @@ TEST(Codec, DeviceInfoAndPongRoundTrip) {
   i.device_uid = 0xDEADBEEF;
   i.status = cathlab_rig_StatusBit_STATUS_WATCHDOG_RESET;
   i.streaming = true;
+  i.insertion_wheel_diameter_um = 20000;
+  i.twist_sleeve_teeth = 40;
+  i.twist_encoder_teeth = 24;
 
   DeviceMessage pong = cathlab_rig_DeviceMessage_init_zero;
   pong.which_body = cathlab_rig_DeviceMessage_pong_tag;
@@ -107,10 +114,13 @@ TEST(Codec, DeviceInfoAndPongRoundTrip) {
   ASSERT_EQ(got[0].which_body, cathlab_rig_DeviceMessage_info_tag);
   EXPECT_EQ(got[0].body.info.protocol_version, kProtocolVersion);
   EXPECT_STREQ(got[0].body.info.firmware_version, "0.1.0-longest16");
-  EXPECT_STREQ(got[0].body.info.board_id, i.board_id);
+  EXPECT_STREQ(got[0].body.info.board_id, kBoard);
   EXPECT_EQ(got[0].body.info.twist_counts_per_rev, 2400u);
   EXPECT_EQ(got[0].body.info.device_uid, 0xDEADBEEFu);
   EXPECT_TRUE(got[0].body.info.streaming);
+  EXPECT_EQ(got[0].body.info.insertion_wheel_diameter_um, 20000u);
+  EXPECT_EQ(got[0].body.info.twist_sleeve_teeth, 40u);
+  EXPECT_EQ(got[0].body.info.twist_encoder_teeth, 24u);
   ASSERT_EQ(got[1].which_body, cathlab_rig_DeviceMessage_pong_tag);
   EXPECT_EQ(got[1].body.pong.token, 77u);
   EXPECT_EQ(got[1].body.pong.t_us, 123456789u);

@@ -85,7 +85,14 @@ TEST(Framing, TruncatedFrameIsRejectedAndTheNextOneDecodes) {
 TEST(Framing, EveryFlippedBitIsRejected) {
   const Bytes payload = {0x08, 0x96, 0x01, 0x10, 0x00, 0x18, 0x7F, 0x20, 0xFF, 0x01};
   const Bytes good = frame(payload);
-  int rejected = 0;
+  {  // control: the unflipped frame is accepted, so every rejection below is the flip's doing
+    Collector c;
+    c.feed({kDelimiter});
+    c.feed(good);
+    ASSERT_EQ(c.got.size(), 1u);
+    ASSERT_EQ(c.got[0], payload);
+    ASSERT_EQ(c.d.stats().errors(), 0u);
+  }
   for (std::size_t i = 0; i + 1 < good.size(); ++i) {
     for (int bit = 0; bit < 8; ++bit) {
       Bytes bad = good;
@@ -96,11 +103,9 @@ TEST(Framing, EveryFlippedBitIsRejected) {
       // a flip may turn a byte into 0x00, splitting the frame: still nothing corrupt may come out
       for (const auto& g : c.got) ASSERT_EQ(g, payload) << "corrupt frame accepted at byte " << i << " bit " << bit;
       ASSERT_TRUE(c.got.empty()) << "byte " << i << " bit " << bit;
-      ASSERT_GE(c.d.stats().errors(), 1u);
-      ++rejected;
+      ASSERT_GE(c.d.stats().errors(), 1u) << "byte " << i << " bit " << bit;
     }
   }
-  EXPECT_EQ(rejected, static_cast<int>(8 * (good.size() - 1)));
 }
 
 TEST(Framing, OversizeFrameIsCountedOnceAndDecoderResyncs) {

@@ -5,6 +5,7 @@
 namespace cathlab::app {
 
 int demo_main(int argc, char** argv);
+int wire_check_main(int argc, char** argv);
 int render_demo_main(int argc, char** argv);
 int scene_main(int argc, char** argv);
 int rig_main(int argc, char** argv);
@@ -17,7 +18,8 @@ int compare_main(int argc, char** argv);
 
 const Command* commands() {
   static const Command table[] = {
-      {"demo", "run the main job on the built-in simulated rig (headless)", demo_main},
+      {"demo", "the main job: the trainer on the built-in simulated rig, headless, frames in out/demo", demo_main},
+      {"wire-check", "the wire protocol in a loopback with injected faults (no port)", wire_check_main},
       {"render-demo", "render a synthetic fluoroscopy session to PNG frames + JSON", render_demo_main},
       {"scene", "load and validate a vessel scene (file or builtin:NAME), print a summary", scene_main},
       {"rig", "rig tools: list, simulate, monitor, calibrate, record, replay, soak", rig_main},

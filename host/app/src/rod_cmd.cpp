@@ -41,8 +41,8 @@ int rod_main(int argc, char** argv) {
     } else if (a == "--elements" && i + 1 < argc) {
       char* end = nullptr;
       const long n = std::strtol(argv[++i], &end, 10);
-      if (end == argv[i] || *end != '\0' || n < 1 || n > 1000000) {
-        std::fprintf(stderr, "rod: --elements must be an integer in 1..1000000\n");
+      if (end == argv[i] || *end != '\0' || n < 1 || n > rod::kMaxElements) {
+        std::fprintf(stderr, "rod: --elements must be an integer in 1..%d\n", rod::kMaxElements);
         return 2;
       }
       elements = static_cast<int>(n);
@@ -123,7 +123,16 @@ int rod_main(int argc, char** argv) {
       std::printf("%6d %14.6f %14.6f %14.6f %12.6f %12.6f %12.6f\n", i, p.x(), p.y(), p.z(), r.x(), r.y(), r.z());
     }
   }
-  return st.converged ? 0 : 3;
+  if (!st.converged) {
+    // stdout has the last iterate; say on stderr why it is not an equilibrium
+    std::fprintf(stderr,
+                 "rod: %s: not converged after %d iterations (residual %.3e, load factor %.4f of the full load): "
+                 "the last iterate is printed, it is not an equilibrium; try more elements, smaller load steps "
+                 "(solver.load_steps) or check the section's stiffness\n",
+                 path.c_str(), st.iterations, st.residual, st.load_factor);
+    return 3;
+  }
+  return 0;
 }
 
 }  // namespace cathlab::app

@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -19,6 +20,7 @@
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/port.hpp"
 #include "cathlab/rig/sim_rig.hpp"
+#include "cathlab/rig/status_text.hpp"
 #include "cathlab/session/log.hpp"
 #include "cathlab/session/session.hpp"
 #include "command.hpp"
@@ -31,15 +33,17 @@ const char* kUsage =
     "usage: cathlab run [--scene FILE|builtin:NAME] [--catheter NAME[,NAME...]] [--port P | --simulated]\n"
     "                   [--script MOVES] [--calibration FILE] [--headless] [--frames N] [--out DIR]\n"
     "                   [--size PX] [--fps HZ] [--every K] [--keep-every-png] [--fluoro] [--instructor]\n"
-    "                   [--friction MU] [--replay LOG]\n"
+    "                   [--friction MU] [--baud B] [--replay LOG]\n"
     "  --scene        vessel scene (default builtin:aortic_arch_I, right femoral access)\n"
     "  --catheter     catheter(s) by library name or file, the first loaded; N cycles\n"
     "                 (default berenstein,cobra_c2,vertebral,straight; data/catheters/)\n"
     "  --port         a real rig (serial port or pty); default: the built-in simulated rig on a pty\n"
+    "  --baud B       the port's line rate (default: the F411 box's, 3000000; USB-CDC ignores it)\n"
     "  --script       motion script for the simulated rig (lines: <s> <mm/s> <deg/s> [f|c|fc|-]);\n"
     "                 default: the built-in demo (femoral access up the aorta into the arch)\n"
     "  --headless     no window (also when $DISPLAY is unset): PNG frames + summary.json + session.log\n"
-    "  --frames N     stop after N frames (headless default: the script's length)\n"
+    "  --frames N     stop after N frames, a whole number; 0 = until Ctrl-C (window: until Esc)\n"
+    "                 (headless default: the script's length; with --port, 30 s of frames)\n"
     "  --out DIR      output directory (default out/run)\n"
     "  --keep-every-png  hold the frames for a PNG writer 32 files behind (default: skip that file,\n"
     "                 counted; --replay DIR/session.log regenerates every frame bit for bit)\n"
@@ -47,7 +51,8 @@ const char* kUsage =
     "  --instructor   second panel: 3D view of vessels and catheter (window and PNGs twice as wide)\n"
     "  --friction MU  catheter-wall Coulomb friction (default 0: frictionless, as the paper;\n"
     "                 docs/nav.md \"Friction\"); the session log keeps it for --replay\n"
-    "  --replay LOG   replay a session log (no rig, no clock): same trajectory bit for bit\n"
+    "  --replay LOG   replay a session log (no rig, no clock): same trajectory bit for bit; the scene,\n"
+    "                 catheters, image and friction come from the log (--scene etc. are refused)\n"
     "keys (window): F/Space fluoro, C contrast, R roadmap, arrows C-arm, =/- zoom, PgUp/PgDn table,\n"
     "               N next catheter, Backspace reset, W/S push/pull, Esc quit\n";
 
@@ -142,6 +147,7 @@ void print_result(const session::SessionResult& r, const session::SessionConfig&
   if (m.latency_ms.n > 0)
     std::printf("  rig->pixels     p50 %.1f ms  p99 %.1f ms  (%lld samples)\n", m.latency_ms.p50, m.latency_ms.p99,
                 static_cast<long long>(m.latency_ms.n));
+  if (m.have_link) std::printf("  rig status      %s\n", rig::describe_status(m.rig_status_seen).c_str());
   if (m.have_link)
     std::printf("  link            %llu frames, %llu lost, %llu errors, %llu connects, %.0f frames/s\n",
                 static_cast<unsigned long long>(m.link.frames), static_cast<unsigned long long>(m.link.lost),
@@ -159,6 +165,8 @@ int run_main(int argc, char** argv) {
   std::string port, script_path, cal_path, replay_path;
   bool headless = std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr;
   bool simulated = false, frames_given = false;
+  int baud = rig::kDefaultBaud;
+  std::vector<std::string> live_only;  // options a replay cannot honour (it takes them from the log)
   cfg.out_dir = "";
   std::string out_dir = "out/run";
   for (int i = 0; i < argc; ++i) {
@@ -174,6 +182,19 @@ int run_main(int argc, char** argv) {
       if (end == s.c_str() || *end) throw std::invalid_argument("run: " + a + ": not a number: '" + s + "'");
       return d;
     };
+    // a count: a whole number in [lo, hi], or an error naming the option
+    auto whole = [&](const char* what, double lo, double hi) {
+      const double d = number(what);
+      if (d != std::floor(d) || d < lo || d > hi) {
+        throw std::invalid_argument("run: " + a + " must be a whole number in [" + std::to_string(static_cast<long long>(lo)) +
+                                    ", " + std::to_string(static_cast<long long>(hi)) + "], not " + argv[i]);
+      }
+      return d;
+    };
+    for (const char* o : {"--scene", "--catheter", "--port", "--simulated", "--script", "--calibration", "--size",
+                          "--fps", "--friction", "--baud"}) {
+      if (a == o) live_only.push_back(a);
+    }
     try {
       if (a == "--scene") cfg.scene = value("a scene");
       else if (a == "--catheter") cfg.catheters = split(value("a catheter name"));
@@ -182,11 +203,12 @@ int run_main(int argc, char** argv) {
       else if (a == "--script") script_path = value("a script file");
       else if (a == "--calibration") cal_path = value("a calibration file");
       else if (a == "--headless") headless = true;
-      else if (a == "--frames") { cfg.frames = static_cast<std::int64_t>(number("a count")); frames_given = true; }
+      else if (a == "--frames") { cfg.frames = static_cast<std::int64_t>(whole("a count", 0, 1e12)); frames_given = true; }
       else if (a == "--out") out_dir = value("a directory");
-      else if (a == "--size") cfg.width = cfg.height = static_cast<int>(number("pixels"));
+      else if (a == "--size") cfg.width = cfg.height = static_cast<int>(whole("pixels", 16, 8192));
       else if (a == "--fps") cfg.frame_hz = number("a rate");
-      else if (a == "--every") cfg.png_every = static_cast<int>(number("a count"));
+      else if (a == "--every") cfg.png_every = static_cast<int>(whole("a count", 0, 1e9));
+      else if (a == "--baud") baud = static_cast<int>(whole("a baud rate", 1, 1e8));
       else if (a == "--fluoro") cfg.always_fluoro = true;
       else if (a == "--keep-every-png") cfg.keep_every_png = true;
       else if (a == "--instructor") cfg.instructor = true;
@@ -203,6 +225,13 @@ int run_main(int argc, char** argv) {
     std::fprintf(stderr, "run: --port and --simulated exclude each other\n");
     return 2;
   }
+  if (!replay_path.empty() && !live_only.empty()) {
+    std::string names;
+    for (const auto& o : live_only) names += (names.empty() ? "" : ", ") + o;
+    std::fprintf(stderr, "run: --replay takes the scene, catheters, image, friction and rig from the log; %s cannot be "
+                 "combined with it\n", names.c_str());
+    return 2;
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
@@ -214,9 +243,8 @@ int run_main(int argc, char** argv) {
                     replay_path.c_str(), log.steps.size());
       const auto r = session::run_replay(log, cfg);
       print_result(r, cfg);
-      std::printf("  replay          %s (%zu steps, trajectory %016llx)\n",
-                  r.replay_matched ? "identical to the log, bit for bit" : "DIFFERS from the log", log.steps.size(),
-                  static_cast<unsigned long long>(r.log.trajectory_hash));
+      std::printf("  replay          %s (%zu steps, trajectory %016llx)\n", session::replay_verdict(r).c_str(),
+                  log.steps.size(), static_cast<unsigned long long>(r.log.trajectory_hash));
       return r.replay_matched ? 0 : 1;
     }
     if (headless) cfg.out_dir = out_dir;
@@ -244,9 +272,25 @@ int run_main(int argc, char** argv) {
                   script_path.empty() ? "built-in demo script" : script_path.c_str(), motion->duration_s());
     } else {
       spec.path = port;
+      spec.baud = baud;
       cfg.simulated_rig = false;
+      // a port that is not there is a typo or an unplugged box: say so now, not after a run of
+      // empty frames (an unplug during the run is survived and reconnected)
+      try {
+        rig::open_port(spec);
+      } catch (const rig::PortError& e) {
+        std::fprintf(stderr, "run: %s (is the box plugged in? without --port, run uses its simulated rig)\n", e.what());
+        return 1;
+      }
       if (headless && !frames_given) cfg.frames = static_cast<std::int64_t>(30 * cfg.frame_hz);
     }
+    // the device's sticky status in words whenever it changes (the rig thread is the one caller)
+    cfg.on_rig = [shown = std::uint32_t{0}](const rig::RigState& rs) mutable {
+      if (rs.status == shown) return;
+      shown = rs.status;
+      std::printf("run: rig status %s\n", rig::describe_status(rs.status).c_str());
+      std::fflush(stdout);
+    };
     rig::LinkConfig lc;
     lc.open = rig::port_opener(spec);
     rig::Link link(lc);
@@ -262,6 +306,11 @@ int run_main(int argc, char** argv) {
     }
     if (sim) sim->stop();
     print_result(r, cfg);
+    if (r.metrics.have_link && r.metrics.link.frames == 0) {
+      std::fprintf(stderr, "run: no frames from the rig on %s%s%s\n", spec.path.c_str(),
+                   r.metrics.link.last_error.empty() ? "" : ": ", r.metrics.link.last_error.c_str());
+      return 1;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "run: %s\n", e.what());
     return 1;

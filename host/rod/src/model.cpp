@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 
 #include "element_soa.hpp"
@@ -87,15 +88,19 @@ std::string build_model(RodModel& out, const std::vector<Vec3>& ref_pos, const s
   const int nn = static_cast<int>(ref_pos.size());
   if (nn < 2) return "reference: need at least 2 nodes";
   if (static_cast<int>(sections.size()) != nn - 1) return "sections: need one per element";
+  if (nn - 1 > kMaxElements) {
+    return "elements: " + std::to_string(nn - 1) + " is more than one rod may have (at most " +
+           std::to_string(kMaxElements) + ")";
+  }
   for (int e = 0; e < nn - 1; ++e) {
     const Section& s = sections[e];
     const std::string at = "sections[" + std::to_string(e) + "].";
-    if (!(s.outer_diameter > 0.0) || !std::isfinite(s.outer_diameter)) return at + "outer_diameter must be > 0";
+    if (!(s.outer_diameter > 0.0) || !std::isfinite(s.outer_diameter)) return at + "outer_diameter must be finite and > 0";
     if (!(s.inner_diameter >= 0.0) || !(s.inner_diameter < s.outer_diameter))
       return at + "inner_diameter must be >= 0 and < outer_diameter";
-    if (!(s.youngs_modulus > 0.0) || !std::isfinite(s.youngs_modulus)) return at + "youngs_modulus must be > 0";
-    if (!(s.shear_modulus > 0.0) || !std::isfinite(s.shear_modulus)) return at + "shear_modulus must be > 0";
-    if (!(s.density >= 0.0) || !std::isfinite(s.density)) return at + "density must be >= 0";
+    if (!(s.youngs_modulus > 0.0) || !std::isfinite(s.youngs_modulus)) return at + "youngs_modulus must be finite and > 0";
+    if (!(s.shear_modulus > 0.0) || !std::isfinite(s.shear_modulus)) return at + "shear_modulus must be finite and > 0";
+    if (!(s.density >= 0.0) || !std::isfinite(s.density)) return at + "density must be finite and >= 0";
   }
   RodModel m;
   m.variant = variant;
@@ -130,6 +135,14 @@ std::string build_model(RodModel& out, const std::vector<Vec3>& ref_pos, const s
     p.ea = s.youngs_modulus * area;
     p.ei = s.youngs_modulus * inertia;
     p.gj = s.shear_modulus * 2.0 * inertia;
+    // a diameter or modulus whose stiffness is not a normal double (d^4 underflows below ~1e-77 m,
+    // E d^2 overflows) gives a singular or infinite tangent: refuse it here, naming the element
+    if (!std::isnormal(p.ea) || !std::isnormal(p.ei) || !std::isnormal(p.gj)) {
+      char buf[160];
+      std::snprintf(buf, sizeof buf, "stiffness out of range (EA = %g N, EI = %g N m^2, GJ = %g N m^2): the diameter "
+                    "or modulus is too small or too large", p.ea, p.ei, p.gj);
+      return "element " + std::to_string(e) + ": " + buf;
+    }
     p.radius = 0.5 * s.outer_diameter;
     p.mass_per_m = s.density * area;
     p.k = element_stiffness(variant, l, p.ea, p.ei, p.gj);

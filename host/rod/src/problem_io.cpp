@@ -2,6 +2,7 @@
 #include "cathlab/rod/problem_io.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -42,6 +43,17 @@ double positive(const json& j, const std::string& path) {
   if (!(v > 0.0)) fail(path, "must be > 0");
   return v;
 }
+// a value in a file's unit converted to SI: a number too large for a double once converted is
+// named as such (not as "must be > 0" from a later check of the infinite result)
+double to_si(double v, double factor, const std::string& path) {
+  const double si = v * factor;
+  if (!std::isfinite(si)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "too large: %g does not fit a double once converted to SI", v);
+    fail(path, buf);
+  }
+  return si;
+}
 double non_negative(const json& j, const std::string& path) {
   const double v = number(j, path);
   if (!(v >= 0.0)) fail(path, "must be >= 0");
@@ -68,11 +80,12 @@ Section parse_section(const json& j, const std::string& path) {
   s.inner_diameter =
       j.contains("inner_diameter_mm") ? non_negative(j["inner_diameter_mm"], path + ".inner_diameter_mm") * kMm : 0.0;
   if (!(s.inner_diameter < s.outer_diameter)) fail(path + ".inner_diameter_mm", "must be < outer_diameter_mm");
-  s.youngs_modulus = positive(required(j, "youngs_modulus_mpa", path), path + ".youngs_modulus_mpa") * 1e6;
+  s.youngs_modulus =
+      to_si(positive(required(j, "youngs_modulus_mpa", path), path + ".youngs_modulus_mpa"), 1e6, path + ".youngs_modulus_mpa");
   if (j.contains("shear_modulus_mpa") && j.contains("poisson_ratio"))
     fail(path + ".poisson_ratio", "give shear_modulus_mpa or poisson_ratio, not both");
   if (j.contains("shear_modulus_mpa")) {
-    s.shear_modulus = positive(j["shear_modulus_mpa"], path + ".shear_modulus_mpa") * 1e6;
+    s.shear_modulus = to_si(positive(j["shear_modulus_mpa"], path + ".shear_modulus_mpa"), 1e6, path + ".shear_modulus_mpa");
   } else {
     const double nu = j.contains("poisson_ratio") ? number(j["poisson_ratio"], path + ".poisson_ratio") : 0.4;
     if (!(nu > -1.0 && nu < 0.5)) fail(path + ".poisson_ratio", "must be in (-1, 0.5)");
@@ -91,7 +104,7 @@ void parse(const json& root, Problem& p) {
   }
   if (root.contains("elements")) {
     p.elements = integer(root["elements"], "elements");
-    if (p.elements < 1) fail("elements", "must be >= 1");
+    if (p.elements < 1 || p.elements > kMaxElements) fail("elements", "must be in 1.." + std::to_string(kMaxElements));
   }
   // named sections
   std::vector<std::pair<std::string, Section>> named;
@@ -141,7 +154,8 @@ void parse(const json& root, Problem& p) {
     }
     if (sj.contains("elements")) {
       seg.elements = integer(sj["elements"], path + ".elements");
-      if (seg.elements < 1) fail(path + ".elements", "must be >= 1");
+      if (seg.elements < 1 || seg.elements > kMaxElements)
+        fail(path + ".elements", "must be in 1.." + std::to_string(kMaxElements));
     }
     const json& sec = required(sj, "section", path);
     if (sec.is_string()) {
@@ -264,6 +278,10 @@ std::string instantiate_problem(const Problem& p, RodModel& m, RodData& d) {
     if (i < 0 || i >= nn)
       return "loads.point[" + std::to_string(k) + "].node: " + std::to_string(p.loads[k].node) + " outside 0.." +
              std::to_string(nn - 1) + " (or -1..-" + std::to_string(nn) + ")";
+    // node 0 is held by the clamp, which takes any load put there: the load would do nothing
+    if (i == 0)
+      return "loads.point[" + std::to_string(k) + "].node: " + std::to_string(p.loads[k].node) +
+             " is the clamped node (a load there goes into the clamp): use a free node 1.." + std::to_string(nn - 1);
     d.force[i] += p.loads[k].force;
     d.torque[i] += p.loads[k].torque;
   }

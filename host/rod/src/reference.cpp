@@ -63,22 +63,34 @@ std::string build_reference(const ReferenceSpec& spec, int total_elements, std::
     }
   }
   for (const Piece& pc : pieces) total += pc.length;
-  nodes.assign(1, spec.origin);
-  sections.clear();
-  for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
+  // elements per piece, counted before anything is allocated for them
+  std::vector<int> piece_elements(pieces.size());
+  long long all_elements = 0;
+  for (std::size_t k = 0; k < pieces.size(); ++k) {
     const Piece& pc = pieces[k];
     const Segment& s = spec.segments[pc.seg];
-    int ne;
     if (total_elements > 0) {
-      ne = std::max(1, static_cast<int>(std::lround(total_elements * pc.length / total)));
+      piece_elements[k] = std::max(1, static_cast<int>(std::lround(total_elements * pc.length / total)));
     } else {
       if (s.elements <= 0) return "segments[" + std::to_string(pc.seg) + "].elements must be > 0 (or pass --elements)";
       // a polyline's elements are shared among its edges by length
       double seg_len = 0.0;
       for (const Piece& q : pieces)
         if (q.seg == pc.seg) seg_len += q.length;
-      ne = std::max(1, static_cast<int>(std::lround(s.elements * pc.length / seg_len)));
+      piece_elements[k] = std::max(1, static_cast<int>(std::lround(s.elements * pc.length / seg_len)));
     }
+    all_elements += piece_elements[k];
+  }
+  if (all_elements > kMaxElements) {
+    return "elements: " + std::to_string(all_elements) + " in all is more than one rod may have (at most " +
+           std::to_string(kMaxElements) + ")";
+  }
+  nodes.assign(1, spec.origin);
+  sections.clear();
+  for (int k = 0; k < static_cast<int>(pieces.size()); ++k) {
+    const Piece& pc = pieces[k];
+    const Segment& s = spec.segments[pc.seg];
+    const int ne = piece_elements[k];
     for (int j = 1; j <= ne; ++j) {
       const double f = static_cast<double>(j) / ne;
       Vec3 q;

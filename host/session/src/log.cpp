@@ -23,7 +23,7 @@ namespace {
 
 // the record formats, shared by write_log and the journal; false if the write failed
 bool put_header(std::FILE* f, const SessionLog& log) {
-  bool ok = std::fprintf(f, "cathlab-session-log 1\nscene %s\ncatheters", log.scene.c_str()) > 0;
+  bool ok = std::fprintf(f, "cathlab-session-log %d\nscene %s\ncatheters", kSessionLogVersion, log.scene.c_str()) > 0;
   for (const auto& c : log.catheters) ok = std::fprintf(f, " %s", c.c_str()) > 0 && ok;
   ok = std::fprintf(f, "\nimage %d %d %a\n", log.width, log.height, log.frame_hz) > 0 && ok;
   if (log.wall_friction != 0.0) ok = std::fprintf(f, "friction %a\n", log.wall_friction) > 0 && ok;
@@ -139,8 +139,15 @@ SessionLog parse_log(const std::string& text_in, const std::string& origin, bool
     for (std::string w; ls >> w;) f.v.push_back(w);
     const std::string& k = f.v[0];
     if (!magic) {
-      if (k != "cathlab-session-log" || f.i(1, "version") != 1)
-        throw std::runtime_error(f.where + ": not a cathlab session log (version 1)");
+      if (k != "cathlab-session-log") throw std::runtime_error(f.where + ": not a cathlab session log");
+      const std::int64_t version = f.i(1, "version");
+      if (version != kSessionLogVersion) {
+        throw std::runtime_error(f.where + ": session log version " + std::to_string(version) +
+                                 (version > kSessionLogVersion ? " is newer than this cathlab reads (version " +
+                                                                     std::to_string(kSessionLogVersion) + "): update cathlab"
+                                                               : " is not one this cathlab reads (version " +
+                                                                     std::to_string(kSessionLogVersion) + ")"));
+      }
       magic = true;
     } else if (k == "scene") {
       log.scene = f.at(1, "scene");

@@ -23,6 +23,7 @@
 
 #include "cathlab/nav/engine.hpp"
 #include "cathlab/render_io/png.hpp"
+#include "cathlab/rig/status_text.hpp"
 #include "cathlab/rig/rig_state.hpp"
 #include "cathlab/session/adapt.hpp"
 #include "cathlab/session/instructor.hpp"
@@ -475,6 +476,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   std::atomic<bool> running{true}, rig_running{true};
   Tally tally;  // physics-owned until the join
   std::int64_t rig_samples = 0;  // rig-thread-owned until the join
+  std::uint32_t rig_status_seen = 0;
 
   // the rig thread: the link's one consumer. Draining is cheap, so it never lags the link by
   // more than its 1 ms nap, whatever the solver does.
@@ -487,6 +489,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
       int n = 0;
       while (link.pop(s)) {
         tracker.apply(s);
+        rig_status_seen |= s.status;
         in.arrival_ns = s.arrival_ns;
         in.seq = s.seq;
         ++n;
@@ -652,6 +655,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   link.stop();
   viewer.flush();
   tally.rig_samples = rig_samples;
+  res.metrics.rig_status_seen = rig_status_seen;
   res.metrics.have_link = true;
   res.metrics.link = link.stats();
   if (journal.is_open()) journal_steps();  // the steps after the last frame
@@ -684,6 +688,8 @@ SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg_in) {
     if (!same && res.replay_matched) {
       res.replay_matched = false;
       res.replay_first_mismatch = r.step;
+      res.replay_mismatch_log_tip_W = want.tip_W;
+      res.replay_mismatch_tip_W = r.tip_W;
     }
     res.log.steps[next] = r;
     ++next;
@@ -704,6 +710,23 @@ SessionResult run_replay(const SessionLog& log, const SessionConfig& cfg_in) {
   // a truncated log (the run died) has no hash to compare: its steps' tips are the check
   if (!log.truncated && res.log.trajectory_hash != log.trajectory_hash) res.replay_matched = false;
   return res;
+}
+
+std::string replay_verdict(const SessionResult& r) {
+  if (r.replay_matched) return "identical to the log, bit for bit";
+  if (r.replay_first_mismatch < 0) {
+    return "DIFFERS from the log: every step's tip matches, but the trajectory hash does not (a node other "
+           "than the tip, or the log's trajectory line, was changed)";
+  }
+  const Eigen::Vector3d a = r.replay_mismatch_log_tip_W * 1e3;
+  const Eigen::Vector3d b = r.replay_mismatch_tip_W * 1e3;
+  char buf[256];
+  std::snprintf(buf, sizeof buf,
+                "DIFFERS from the log first at step %lld: tip %.6f %.6f %.6f mm logged, %.6f %.6f %.6f mm replayed "
+                "(%.3g mm apart)",
+                static_cast<long long>(r.replay_first_mismatch), a.x(), a.y(), a.z(), b.x(), b.y(), b.z(),
+                (a - b).norm());
+  return buf;
 }
 
 std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay) {
@@ -740,6 +763,7 @@ std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay
                  {"disconnects", l.disconnects}, {"queue_overflows", l.queue_overflows},
                  {"frames_per_s", l.frames_per_s}, {"rtt_us", l.rtt_us}, {"consumer_latency_us", l.consumer_latency_us},
                  {"port", l.port_name}};
+    j["rig_status"] = {{"bits", m.rig_status_seen}, {"words", rig::describe_status(m.rig_status_seen)}};
   }
   return j.dump(2);
 }

@@ -29,6 +29,10 @@ enum class Variant { paper, leftlog, midpoint };
 bool parse_variant(const std::string& name, Variant& out);
 const char* variant_name(Variant v);
 
+// the most elements one rod may have: its solver memory is ~7 kB per element (a 10^6-element
+// problem took 7.4 GB), so this bounds a problem at ~0.7 GB and ~15 ms per Newton iteration
+constexpr int kMaxElements = 100000;
+
 // cross-section and material of one element (SI)
 struct Section {
   double outer_diameter = 2e-3;  // [m]

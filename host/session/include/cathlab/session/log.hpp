@@ -34,6 +34,8 @@
 
 namespace cathlab::session {
 
+constexpr int kSessionLogVersion = 1;  // the format this build writes and reads
+
 struct StepRecord {
   std::int64_t step = 0;
   int catheter = 0;            // index into SessionLog::catheters

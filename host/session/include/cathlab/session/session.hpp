@@ -124,6 +124,7 @@ struct Metrics {
   Percentiles pedal_ms;                 // rig sample that changed the pedal bits -> frame using them
   std::int64_t pedal_frames_max = 0;    // most frames that began after such a sample without it
   std::int64_t rig_samples = 0;         // rig samples the rig thread applied
+  std::uint32_t rig_status_seen = 0;    // every sticky device status bit any sample carried (StatusBit)
   bool have_link = false;
   rig::LinkStats link;
 };
@@ -133,8 +134,13 @@ struct SessionResult {
   SessionLog log;
   std::string summary_path, log_path;   // empty without out_dir
   bool replay_matched = true;           // replay: every step's tip and the trajectory hash equal
-  std::int64_t replay_first_mismatch = -1;
+  std::int64_t replay_first_mismatch = -1;  // step whose tip differs first; -1 = none (or only the hash)
+  Eigen::Vector3d replay_mismatch_log_tip_W{0, 0, 0};  // that step's tip as logged and as replayed [m]
+  Eigen::Vector3d replay_mismatch_tip_W{0, 0, 0};
 };
+
+// the replay's verdict in words: identical, or where and how it differs from the log
+std::string replay_verdict(const SessionResult& r);
 
 // a catheter by library name or file, its length overridden if length_m > 0; throws
 // std::invalid_argument naming the catheter and listing the library
