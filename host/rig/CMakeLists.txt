@@ -17,6 +17,8 @@ add_library(cathlab_rig STATIC
   src/rig_input.cpp
   src/calibration.cpp
   src/calibration_io.cpp
+  src/calibration_pass.cpp
+  src/index_check.cpp
   src/sim_rig.cpp
   src/motion.cpp
   src/recording.cpp

@@ -34,6 +34,20 @@ TEST(CalibrationFile, ParsesAllFields) {
   EXPECT_EQ(c.twist.passes, 0);
   EXPECT_EQ(c.device_uid, 1234u);
   EXPECT_EQ(c.note, "bench A");
+  EXPECT_FALSE(c.flagged_bad);  // optional: a file written before the field is not flagged
+  EXPECT_EQ(c.source, CalibrationSource::kFile);
+  EXPECT_EQ(c.origin, "calibration");
+}
+
+TEST(CalibrationFile, KeepsTheFlagAndRejectsANonBoolean) {
+  Calibration c = nominal_calibration(4096, 4096);
+  c.flagged_bad = true;
+  const Calibration back = parse_calibration(calibration_to_json(c), "cal.json");
+  EXPECT_TRUE(back.flagged_bad);
+  EXPECT_EQ(back.origin, "cal.json");
+  std::string text = kGood;
+  text.insert(text.find("\"note\""), "\"flagged_bad\": 1, ");
+  EXPECT_NE(error_of(text).find("flagged_bad: must be true or false"), std::string::npos) << error_of(text);
 }
 
 TEST(CalibrationFile, RoundTripsExactly) {

@@ -3,9 +3,12 @@
 // relative error sigma/c, the mean of n passes sigma/(c*sqrt(n)).
 #include "cathlab/rig/calibration.hpp"
 
+#include "cathlab/rig/box.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -162,6 +165,66 @@ TEST(CalibrationNominal, FollowsTheGeometry) {
   EXPECT_DOUBLE_EQ(c.insertion.scale, std::numbers::pi * 20.0 / 4096.0);
   EXPECT_DOUBLE_EQ(c.twist.scale, 2.0 * std::numbers::pi / 1024.0);
   EXPECT_NO_THROW(validate(c));
+}
+
+wire::DeviceInfo qemu_like_info() {
+  wire::DeviceInfo info = cathlab_rig_DeviceInfo_init_zero;
+  std::snprintf(info.board_id, sizeof info.board_id, "qemu-netduino2");
+  info.device_uid = 0x0badf00d;
+  info.insertion_counts_per_rev = 2000;
+  info.twist_counts_per_rev = 4096;
+  info.insertion_wheel_diameter_um = 20000;
+  info.twist_sleeve_teeth = 40;
+  info.twist_encoder_teeth = 20;
+  return info;
+}
+
+TEST(CalibrationNominal, ComesFromTheDeviceInfo) {
+  const Calibration c = nominal_calibration(qemu_like_info());
+  // 1996 counts of a 2000-count encoder on a 20 mm wheel: 1996/2000 · π · 20 mm
+  EXPECT_NEAR(c.insertion_mm(1996).value, 62.706, 5e-4);
+  // 40-tooth sleeve, 20-tooth encoder pulley: one encoder rev is half a hub turn
+  EXPECT_DOUBLE_EQ(c.twist.scale, 2.0 * std::numbers::pi / 4096.0 * 0.5);
+  EXPECT_EQ(c.source, CalibrationSource::kNominal);
+  EXPECT_EQ(c.device_uid, 0x0badf00du);
+  EXPECT_TRUE(c.fallback.empty()) << c.fallback;
+  const std::string d = describe_calibration(c);
+  EXPECT_NE(d.find("nominal from DeviceInfo of qemu-netduino2 uid 0badf00d"), std::string::npos) << d;
+  EXPECT_NE(d.find("0.031416 mm/count"), std::string::npos) << d;
+}
+
+TEST(CalibrationNominal, FieldsAnOldFirmwareDoesNotReportComeFromTheBoxDesignAndAreNamed) {
+  wire::DeviceInfo info = qemu_like_info();
+  info.insertion_wheel_diameter_um = 0;
+  info.twist_sleeve_teeth = 0;
+  info.twist_encoder_teeth = 0;
+  const Calibration c = nominal_calibration(info);
+  EXPECT_DOUBLE_EQ(c.insertion.scale, std::numbers::pi * (box::kInsertionWheelDiameterUm / 1000.0) / 2000.0);
+  EXPECT_DOUBLE_EQ(c.twist.scale, 2.0 * std::numbers::pi / 4096.0 *
+                                      (static_cast<double>(box::kTwistEncoderTeeth) / box::kTwistSleeveTeeth));
+  EXPECT_NE(c.fallback.find("wheel diameter"), std::string::npos) << c.fallback;
+  EXPECT_NE(c.fallback.find("twist pulleys"), std::string::npos) << c.fallback;
+  EXPECT_EQ(c.fallback.find("counts per rev"), std::string::npos) << c.fallback;
+  EXPECT_NE(describe_calibration(c).find("from the box design"), std::string::npos);
+}
+
+TEST(CalibrationProblem, AFlaggedFileOrOneFromAnotherBoxIsNamedWithTheOverride) {
+  Calibration c = nominal_calibration(qemu_like_info());
+  EXPECT_EQ(calibration_problem(c, 0x12345678), "");  // nominal follows the box: never a problem
+  c.source = CalibrationSource::kFile;
+  c.origin = "cal.json";
+  c.device_uid = 0x0badf00d;
+  EXPECT_EQ(calibration_problem(c, 0x0badf00d), "");
+  EXPECT_EQ(calibration_problem(c, 0), "");  // box not known yet
+  const std::string other = calibration_problem(c, 0x12345678);
+  EXPECT_NE(other.find("cal.json"), std::string::npos) << other;
+  EXPECT_NE(other.find("0badf00d"), std::string::npos) << other;
+  EXPECT_NE(other.find("12345678"), std::string::npos) << other;
+  EXPECT_NE(other.find("--force-calibration"), std::string::npos) << other;
+  c.flagged_bad = true;
+  const std::string bad = calibration_problem(c, 0);
+  EXPECT_NE(bad.find("cal.json was flagged bad"), std::string::npos) << bad;
+  EXPECT_NE(describe_calibration(c).find("FLAGGED BAD"), std::string::npos);
 }
 
 }  // namespace

@@ -96,6 +96,31 @@ TEST_F(LinkTest, HandshakeReadsDeviceInfoAndSetsTheRate) {
   EXPECT_GT(link_->stats().consumer_latency_us, 0.0);
 }
 
+TEST_F(LinkTest, ClearsTheStatusTheDeviceHadBeforeTheHostConnectedAndKeepsIt) {
+  sim_ = std::make_unique<SimRig>();
+  truth_.attach(*sim_);
+  sim_->start();
+  {
+    // a command the simulated box (not a bench board) rejects, before any host is there
+    PosixPort p(sim_->port_path());
+    wire::HostCommand c = cathlab_rig_HostCommand_init_zero;
+    c.which_body = cathlab_rig_HostCommand_bench_motion_tag;
+    c.body.bench_motion.insertion_delta_counts = 5;
+    std::uint8_t buf[1 + wire::kMaxHostFrameBytes];
+    buf[0] = wire::kDelimiter;
+    const std::size_t n = wire::encode_host_command(c, buf + 1, sizeof buf - 1);
+    ASSERT_EQ(p.write(buf, 1 + n, 100).status, IoStatus::kOk);
+    ASSERT_TRUE(wait_until([&] { return sim_->stats().commands >= 1; }));
+  }
+  LinkConfig lc;
+  lc.open = test::sim_opener(*sim_);
+  link_ = std::make_unique<Link>(lc);
+  link_->start();
+  ASSERT_TRUE(streaming_frames(20)) << link_->stats().last_error;
+  EXPECT_EQ(link_->stats().status_at_connect, std::uint32_t{cathlab_rig_StatusBit_STATUS_COMMAND_REJECTED});
+  for (const RigSample& s : received_) ASSERT_EQ(s.status, 0u) << "seq " << s.seq;
+}
+
 TEST_F(LinkTest, StreamsMotionInPhysicalUnits) {
   start();
   ASSERT_TRUE(streaming_frames(10));
@@ -417,22 +442,55 @@ TEST_F(LinkTest, ScriptDrivenRigArrivesWhereTheScriptEnds) {
 namespace cathlab::rig {
 namespace {
 
-TEST(RigInput, GivesCalibratedStateAndWarnsAboutAnotherBox) {
+TEST(RigInput, UsesAFileOfAnotherBoxOnlyWhenForcedAndSaysSo) {
   SimRig sim;
   sim.start();
   LinkConfig lc;
   lc.open = test::sim_opener(sim);
   Calibration cal = nominal_calibration(4096, 4096);
+  cal.source = CalibrationSource::kFile;
+  cal.origin = "cal.json";
   cal.insertion.scale = 0.01;
   cal.insertion.direction = -1;
   cal.device_uid = 0x12345678;  // not the simulated box
-  RigInput in(lc, cal);
+  for (const bool force : {false, true}) {
+    cal.force = force;
+    RigInput in(lc, cal);
+    in.start();
+    ASSERT_TRUE(wait_until([&] { return in.update().valid && in.link_up(); }));
+    const std::int64_t at = in.state().insertion_counts;
+    sim.step(1000, 0, 10);
+    ASSERT_TRUE(wait_until([&] { return in.update().insertion_counts == at + 1000; }));
+    const double mm = in.state().insertion.value - (force ? -0.01 : std::numbers::pi * 20.0 / 4096.0) * at;
+    // refused: the box's own nominal scale; forced: the file's
+    EXPECT_NEAR(mm, force ? -10.0 : 1000 * std::numbers::pi * 20.0 / 4096.0, 1e-9) << force;
+    EXPECT_NE(in.calibration_warning().find("12345678"), std::string::npos) << in.calibration_warning();
+    EXPECT_NE(in.calibration_warning().find("5100cafe"), std::string::npos) << in.calibration_warning();
+    EXPECT_NE(in.calibration_warning().find(force ? "used anyway" : "not used"), std::string::npos)
+        << in.calibration_warning();
+    in.stop();
+  }
+  sim.stop();
+}
+
+TEST(RigInput, WithoutAFileShowsTheMillimetresOfTheConnectedBoxsDeviceInfo) {
+  // a box like the qemu target: 2000 counts per rev on a 20 mm wheel
+  SimRigConfig sc;
+  sc.device.insertion_counts_per_rev = 2000;
+  SimRig sim(sc);
+  sim.start();
+  LinkConfig lc;
+  lc.open = test::sim_opener(sim);
+  RigInput in(lc, nominal_until_connected());
   in.start();
   ASSERT_TRUE(wait_until([&] { return in.update().valid && in.link_up(); }));
-  sim.step(1000, 0, 10);
-  ASSERT_TRUE(wait_until([&] { return in.update().insertion_counts == 1000; }));
-  EXPECT_DOUBLE_EQ(in.state().insertion.value, -10.0);
-  EXPECT_NE(in.calibration_warning().find("12345678"), std::string::npos);
+  sim.step(1996, 0, 10);
+  ASSERT_TRUE(wait_until([&] { return in.update().insertion_counts == 1996; }));
+  EXPECT_NEAR(in.state().insertion.value, 62.706, 5e-4);
+  const std::string src = in.calibration_source();
+  EXPECT_NE(src.find("nominal from DeviceInfo of cathlab-sim uid 5100cafe: 0.031416 mm/count"), std::string::npos)
+      << src;
+  EXPECT_EQ(in.calibration_warning(), "");
   in.stop();
   sim.stop();
 }
@@ -463,6 +521,7 @@ TEST_F(LinkTest, RecordingReplaysToTheLiveTrajectoryBitForBit) {
     while (std::chrono::steady_clock::now() - t0 < std::chrono::milliseconds(600)) {
       RigSample s;
       while (link_->pop(s)) {
+        if (w.count() == 0) w.device(link_->stats().info);
         w.write(s);
         t.apply(s);
         live.push_back({t.state().seq, t.state().t_us, t.state().insertion.value, t.state().twist.value,
@@ -472,7 +531,10 @@ TEST_F(LinkTest, RecordingReplaysToTheLiveTrajectoryBitForBit) {
     }
   }
   ASSERT_GT(live.size(), 100u) << link_state_name(link_->state()) << " " << link_->stats().last_error << " frames " << link_->stats().frames << " overflow " << link_->stats().queue_overflows;
-  const auto replayed = replay(read_recording(path), nominal_calibration(4096, 4096));
+  const Recording rec = read_recording(path);
+  ASSERT_EQ(rec.devices.size(), 1u);
+  EXPECT_TRUE(check_recording(rec).empty());
+  const auto replayed = replay(rec.samples, recording_nominal(rec));
   ASSERT_EQ(replayed.size(), live.size());
   EXPECT_EQ(trajectory_hash(replayed), trajectory_hash(live));
   EXPECT_GT(link_->stats().lost, 0u);

@@ -2,11 +2,15 @@
 #include "cathlab/rig/port.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cstring>
+#include <fstream>
+#include <iterator>
 
 #include "cathlab/rig/pty.hpp"
+#include "cathlab/rig/sim_rig.hpp"
 
 namespace cathlab::rig {
 namespace {
@@ -103,6 +107,77 @@ TEST(OpenPort, AutoPicksTermiosForAPtyAndFollowsSymlinks) {
   EXPECT_EQ(port->name(), link);
   port.reset();
   ::unlink(link.c_str());
+  ::rmdir(tmpl);
+}
+
+std::string refusal(const std::string& link) {
+  try {
+    SimRigConfig sc;
+    sc.symlink = link;
+    SimRig sim(sc);
+  } catch (const PortError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream f(path);
+  return std::string(std::istreambuf_iterator<char>(f), {});
+}
+
+TEST(SimRigLink, RefusesToReplaceAnythingButItsOwnStaleLink) {
+  char tmpl[] = "/tmp/cathlab-rig-link-XXXXXX";
+  ASSERT_NE(::mkdtemp(tmpl), nullptr);
+  const std::string dir = tmpl;
+  // a regular file: refused, and still there with its contents
+  const std::string file = dir + "/notes.txt";
+  std::ofstream(file) << "keep me\n";
+  const std::string f = refusal(file);
+  EXPECT_NE(f.find(file + " exists and is not a symlink"), std::string::npos) << f;
+  EXPECT_EQ(slurp(file), "keep me\n");
+  // a directory
+  const std::string sub = dir + "/sub";
+  ASSERT_EQ(::mkdir(sub.c_str(), 0700), 0);
+  EXPECT_NE(refusal(sub).find("is a directory"), std::string::npos) << refusal(sub);
+  // a live link: another simulated rig's pty
+  {
+    Pty other;
+    const std::string live = dir + "/live";
+    ASSERT_EQ(::symlink(other.slave_path().c_str(), live.c_str()), 0);
+    const std::string l = refusal(live);
+    EXPECT_NE(l.find("live link to " + other.slave_path()), std::string::npos) << l;
+    char buf[256] = {};
+    ASSERT_GT(::readlink(live.c_str(), buf, sizeof buf - 1), 0);
+    EXPECT_EQ(std::string(buf), other.slave_path());  // untouched
+    ::unlink(live.c_str());
+  }
+  // a link to something that is not a pty
+  const std::string elsewhere = dir + "/elsewhere";
+  ASSERT_EQ(::symlink(file.c_str(), elsewhere.c_str()), 0);
+  EXPECT_NE(refusal(elsewhere).find("not to a pty"), std::string::npos) << refusal(elsewhere);
+  // a stale link (its pty is gone): replaced, and the simulated rig can be reached through it
+  const std::string stale = dir + "/rig";
+  std::string gone;
+  {
+    Pty old;
+    gone = old.slave_path();
+  }
+  ASSERT_EQ(::symlink(gone.c_str(), stale.c_str()), 0);
+  struct stat st{};
+  if (::stat(gone.c_str(), &st) != 0) {  // the pty number may have been taken again meanwhile
+    SimRigConfig sc;
+    sc.symlink = stale;
+    SimRig sim(sc);
+    char buf[256] = {};
+    ASSERT_GT(::readlink(stale.c_str(), buf, sizeof buf - 1), 0);
+    EXPECT_EQ(std::string(buf).rfind("/dev/pts/", 0), 0u);
+    EXPECT_NO_THROW(PosixPort p(stale));
+  }
+  ::unlink(stale.c_str());
+  ::unlink(elsewhere.c_str());
+  ::unlink(file.c_str());
+  ::rmdir(sub.c_str());
   ::rmdir(tmpl);
 }
 

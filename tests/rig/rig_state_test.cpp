@@ -87,6 +87,60 @@ TEST(RigTracker, ConvertsThroughTheCalibrationWithDirection) {
   EXPECT_DOUBLE_EQ(t.state().insertion.value, -1.0);
 }
 
+RigSample from_box(RigSample s, std::uint32_t uid, const Calibration& nominal) {
+  s.device_uid = uid;
+  s.nominal_mm_per_count = nominal.insertion.scale;
+  s.nominal_rad_per_count = nominal.twist.scale;
+  return s;
+}
+
+TEST(RigTracker, WithoutAFileTakesTheScalesOfTheBoxTheSamplesComeFrom) {
+  const Calibration box_a = nominal_calibration(2000, 4096, 20.0);
+  const Calibration box_b = nominal_calibration(1000, 4096, 20.0);
+  RigTracker t;  // no file
+  t.apply(from_box(sample(0, 0, 0), 0xa, box_a));
+  t.apply(from_box(sample(1, 1996, 0), 0xa, box_a));
+  EXPECT_NEAR(t.state().insertion.value, 62.706, 5e-4);
+  EXPECT_EQ(t.calibration().insertion.scale, box_a.insertion.scale);
+  EXPECT_EQ(t.problem(), "");
+  // another box connects (new epoch): its scale, and the held 62.7 mm stays where it was
+  t.apply(from_box(sample(0, 0, 0, 2), 0xb, box_b));
+  EXPECT_EQ(t.calibration().insertion.scale, box_b.insertion.scale);
+  EXPECT_NEAR(t.state().insertion.value, 62.706, box_b.insertion.scale);
+  t.apply(from_box(sample(1, 1000, 0, 2), 0xb, box_b));
+  EXPECT_NEAR(t.state().insertion.value, 62.706 + 62.832, box_b.insertion.scale);
+}
+
+TEST(RigTracker, RefusesAFileFromAnotherBoxUnlessForced) {
+  const Calibration box = nominal_calibration(2000, 4096, 20.0);
+  Calibration file = nominal_calibration(4096, 4096);
+  file.source = CalibrationSource::kFile;
+  file.origin = "cal.json";
+  file.insertion.scale = 0.05;
+  file.device_uid = 0x12345678;
+  RigTracker refused(file);
+  refused.apply(from_box(sample(0, 0, 0), 0x5100cafe, box));
+  refused.apply(from_box(sample(1, 1996, 0), 0x5100cafe, box));
+  EXPECT_NEAR(refused.state().insertion.value, 62.706, 5e-4);  // the box's nominal scale
+  EXPECT_NE(refused.problem().find("not used"), std::string::npos) << refused.problem();
+  EXPECT_NE(refused.problem().find("cal.json"), std::string::npos) << refused.problem();
+  EXPECT_NE(refused.problem().find("12345678"), std::string::npos) << refused.problem();
+  EXPECT_NE(refused.problem().find("5100cafe"), std::string::npos) << refused.problem();
+  file.force = true;
+  RigTracker forced(file);
+  forced.apply(from_box(sample(0, 0, 0), 0x5100cafe, box));
+  forced.apply(from_box(sample(1, 1000, 0), 0x5100cafe, box));
+  EXPECT_DOUBLE_EQ(forced.state().insertion.value, 50.0);  // the file's scale
+  EXPECT_NE(forced.problem().find("used anyway"), std::string::npos) << forced.problem();
+  // the file's own box: used, no problem
+  file.force = false;
+  RigTracker own(file);
+  own.apply(from_box(sample(0, 0, 0), 0x12345678, box));
+  own.apply(from_box(sample(1, 1000, 0), 0x12345678, box));
+  EXPECT_DOUBLE_EQ(own.state().insertion.value, 50.0);
+  EXPECT_EQ(own.problem(), "");
+}
+
 TEST(RigTracker, RejectsABadCalibration) {
   Calibration cal = nominal_calibration(4096, 4096);
   cal.twist.scale = -1.0;

@@ -12,13 +12,17 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <functional>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <numbers>
 #include <random>
 #include <string>
@@ -27,6 +31,8 @@
 
 #include "cathlab/rig/calibration.hpp"
 #include "cathlab/rig/calibration_io.hpp"
+#include "cathlab/rig/calibration_pass.hpp"
+#include "cathlab/rig/index_check.hpp"
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/port.hpp"
@@ -34,6 +40,7 @@
 #include "cathlab/rig/rig_state.hpp"
 #include "cathlab/rig/sim_rig.hpp"
 #include "cathlab/rig/soak.hpp"
+#include "cathlab/rig/status_text.hpp"
 #include "cathlab/wire/protocol_version.hpp"
 #include "command.hpp"
 
@@ -102,11 +109,19 @@ PortSpec port_spec(Args& a) {
   return s;
 }
 
-Calibration calibration_arg(Args& a) {
+// --calibration FILE [--force-calibration], or `nominal` without a file. A file calibrate
+// flagged bad is refused here (before any box is known) unless forced; one made on another box
+// is refused by the tool once it knows the box (calibration_problem).
+Calibration calibration_arg(Args& a, const Calibration& nominal) {
   const std::string path = a.str("--calibration");
-  if (path.empty()) return nominal_calibration(4096, 4096);
-  return load_calibration(path);
+  const bool force = a.flag("--force-calibration");
+  if (path.empty()) return nominal;
+  Calibration c = load_calibration(path);
+  c.force = force;
+  if (const std::string why = calibration_problem(c, 0); !why.empty() && !force) throw std::runtime_error(why);
+  return c;
 }
+
 
 // raw, non-blocking-ish terminal for single key presses; restored on destruction
 class RawTerminal {
@@ -173,24 +188,30 @@ int cmd_simulate(Args& a) {
   const bool still = a.flag("--still");
   const bool loop = a.flag("--loop");
   const double duration = a.num("--duration", 0.0);
-  const double wheel_mm = a.num("--wheel-mm", 20.0);
+  const double wheel_mm = a.num("--wheel-mm", cfg.device.insertion_wheel_diameter_um / 1000.0);
+  cfg.device.insertion_counts_per_rev =
+      static_cast<std::uint32_t>(a.num("--insertion-cpr", cfg.device.insertion_counts_per_rev));
+  cfg.device.twist_counts_per_rev = static_cast<std::uint32_t>(a.num("--twist-cpr", cfg.device.twist_counts_per_rev));
   a.rest();
+  if (!(wheel_mm > 0.0 && wheel_mm < 1000.0)) throw std::invalid_argument("--wheel-mm: must be in (0, 1000) mm");
+  cfg.device.insertion_wheel_diameter_um = static_cast<std::uint32_t>(std::llround(wheel_mm * 1000.0));
 
   SimRig sim(cfg);
-  const Calibration nominal =
-      nominal_calibration(cfg.device.insertion_counts_per_rev, cfg.device.twist_counts_per_rev, wheel_mm);
+  // the scales a host without a calibration file will use: the simulated box's own DeviceInfo
+  const Calibration nominal = nominal_calibration(device_info(cfg.device));
   if (!script.empty()) {
     sim.set_motion(std::make_shared<ScriptMotion>(load_motion_script(script), nominal.insertion.scale,
                                                   nominal.twist.scale, loop));
   } else if (!rec.empty()) {
-    sim.set_motion(std::make_shared<RecordedMotion>(read_recording(rec), loop));
+    sim.set_motion(std::make_shared<RecordedMotion>(read_recording(rec).samples, loop));
   } else if (!still) {
     sim.set_motion(std::make_shared<DemoMotion>());
   }
   install_signals();
   sim.start();
-  std::printf("simulated rig on %s  (rate %u Hz, protocol %u)\n", sim.port_path().c_str(), cfg.device.rate_hz,
-              cfg.device.protocol_version);
+  std::printf("simulated rig on %s  (rate %u Hz, protocol %u; %u / %u counts per rev, wheel %.2f mm)\n",
+              sim.port_path().c_str(), cfg.device.rate_hz, cfg.device.protocol_version,
+              cfg.device.insertion_counts_per_rev, cfg.device.twist_counts_per_rev, wheel_mm);
   std::printf("connect with: cathlab rig monitor --port %s\n", sim.port_path().c_str());
   RawTerminal term;
   if (term.active()) {
@@ -248,46 +269,99 @@ int cmd_simulate(Args& a) {
 }
 
 // ---------------------------------------------------------------- monitor
+void print_device(const LinkStats& st, bool tty) {
+  const wire::DeviceInfo& d = st.info;
+  std::printf("%s%s: %s firmware %s protocol %u, uid %08x, %u/%u counts per rev, wheel %.3f mm, twist pulleys %u:%u, "
+              "rate %u Hz (%u..%u)\n",
+              tty ? "\r" : "", st.port_name.c_str(), d.board_id, d.firmware_version, d.protocol_version, d.device_uid,
+              d.insertion_counts_per_rev, d.twist_counts_per_rev, d.insertion_wheel_diameter_um / 1000.0,
+              d.twist_sleeve_teeth, d.twist_encoder_teeth, d.sample_rate_hz, d.min_rate_hz, d.max_rate_hz);
+  if (st.status_at_connect != 0) {
+    std::printf("device reported at connect: %s (0x%02x; cleared, frames show this session's)\n",
+                describe_status(st.status_at_connect).c_str(), st.status_at_connect);
+  }
+}
+
+// the calibration in use, naming the connected box for nominal scales
+std::string calibration_line(const RigTracker& t, const LinkStats& st) {
+  if (t.requested().source == CalibrationSource::kNominal && st.have_info) {
+    return describe_calibration(nominal_calibration(st.info));
+  }
+  return describe_calibration(t.calibration());
+}
+
 int cmd_monitor(Args& a) {
   LinkConfig lc;
   lc.open = port_opener(port_spec(a));
   lc.rate_hz = static_cast<std::uint32_t>(a.num("--rate", 1000));
-  RigTracker tracker(calibration_arg(a));
+  RigTracker tracker(calibration_arg(a, nominal_until_connected()));
   const double duration = a.num("--duration", 0.0);
   a.rest();
   install_signals();
   Link link(lc);
   link.start();
+  IndexChecker index;
   const bool tty = ::isatty(STDOUT_FILENO) != 0;
   const auto t0 = std::chrono::steady_clock::now();
   auto last_print = t0;
-  bool info_shown = false;
+  std::uint64_t connects_shown = 0;
+  std::uint32_t status_shown = 0;
+  std::uint64_t pulses_shown = 0;
   std::string last_error;
-  while (!g_stop.load()) {
+  std::string problem_shown;
+  int rc = -1;
+  while (!g_stop.load() && rc < 0) {
     RigSample s;
-    while (link.pop(s)) tracker.apply(s);
+    while (link.pop(s)) {
+      tracker.apply(s);
+      index.apply(s);
+    }
     const auto now = std::chrono::steady_clock::now();
     if (duration > 0 && now - t0 > std::chrono::duration<double>(duration)) break;
+    const LinkStats st = link.stats();
+    // every connect (a restarted or another box too): what it is, what it had set, the scales
+    if (st.have_info && st.connects != connects_shown) {
+      connects_shown = st.connects;
+      print_device(st, tty);
+      std::printf("calibration: %s\n", calibration_line(tracker, st).c_str());
+      index.set_counts_per_rev(st.info.insertion_counts_per_rev, st.info.twist_counts_per_rev);
+    }
+    // a file from another box: refused unless forced (then said once per change)
+    if (tracker.problem() != problem_shown) {
+      problem_shown = tracker.problem();
+      if (!problem_shown.empty() && !tracker.requested().force) {
+        std::fprintf(stderr, "%smonitor: refused: %s\n", tty ? "\r" : "",
+                     calibration_problem(tracker.requested(), st.info.device_uid).c_str());
+        rc = 2;
+        break;
+      }
+      if (!problem_shown.empty()) std::printf("%swarning: calibration %s\n", tty ? "\r" : "", problem_shown.c_str());
+    }
+    const RigState& rs = tracker.state();
+    if (rs.valid && rs.status != status_shown) {
+      status_shown = rs.status;
+      std::printf("%sstatus 0x%02x: %s\n", tty ? "\r" : "", rs.status, describe_status(rs.status).c_str());
+    }
     if (now - last_print > std::chrono::milliseconds(tty ? 100 : 1000)) {
       last_print = now;
-      const LinkStats st = link.stats();
-      if (st.have_info && !info_shown) {
-        info_shown = true;
-        std::printf("%s%s: %s firmware %s protocol %u, uid %08x, %u/%u counts per rev, rate %u Hz (%u..%u)\n",
-                    tty ? "\r" : "", st.port_name.c_str(), st.info.board_id, st.info.firmware_version,
-                    st.info.protocol_version, st.info.device_uid, st.info.insertion_counts_per_rev,
-                    st.info.twist_counts_per_rev, st.info.sample_rate_hz, st.info.min_rate_hz, st.info.max_rate_hz);
+      const std::uint64_t pulses = index.insertion().pulses + index.twist().pulses;
+      if (pulses != pulses_shown) {
+        pulses_shown = pulses;
+        std::printf("%sindex  insertion: %s\n       twist:     %s\n", tty ? "\r" : "",
+                    describe_index(index.insertion(), index.config().insertion_counts_per_rev).c_str(),
+                    describe_index(index.twist(), index.config().twist_counts_per_rev).c_str());
       }
-      print_stats_line(st, tracker.state(), tty);
+      print_stats_line(st, rs, tty);
     }
     // errors as they happen, not at the display rate
-    if (const LinkStats st = link.stats(); st.last_error != last_error) {
+    if (st.last_error != last_error) {
       last_error = st.last_error;
       if (!last_error.empty()) std::printf("%s%s\n", tty ? "\r" : "", last_error.c_str());
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   link.stop();
+  if (rc >= 0) return rc;
   const LinkStats st = link.stats();
   std::printf("\n%llu frames, %llu lost in %llu gaps, %llu crc, %llu cobs, %llu framing, %llu decode errors, "
               "%llu stalls, %llu connects, %llu disconnects; consumer latency %.1f us\n",
@@ -297,6 +371,10 @@ int cmd_monitor(Args& a) {
               static_cast<unsigned long long>(st.decode_errors), static_cast<unsigned long long>(st.stalls),
               static_cast<unsigned long long>(st.connects), static_cast<unsigned long long>(st.disconnects),
               st.consumer_latency_us);
+  std::printf("index  insertion: %s\n       twist:     %s\n",
+              describe_index(index.insertion(), index.config().insertion_counts_per_rev).c_str(),
+              describe_index(index.twist(), index.config().twist_counts_per_rev).c_str());
+  if (st.frames == 0) std::printf("no frames: %s\n", why_no_samples(st).c_str());
   return st.frames > 0 ? 0 : 1;
 }
 
@@ -310,35 +388,52 @@ int cmd_record(Args& a) {
   const double frames = a.num("--frames", 0.0);
   a.rest();
   if (out.empty()) throw std::invalid_argument("--out FILE is required");
+  if (frames < 0 || frames != std::floor(frames)) throw std::invalid_argument("--frames: must be a whole number >= 0");
   RecordingWriter w(out);
   install_signals();
   Link link(lc);
   link.start();
   std::printf("recording to %s (Ctrl-C to stop)\n", out.c_str());
-  const auto t0 = std::chrono::steady_clock::now();
-  while (!g_stop.load()) {
-    RigSample s;
-    while (link.pop(s)) w.write(s);
-    if (frames > 0 && static_cast<double>(w.count()) >= frames) break;
-    if (duration > 0 && std::chrono::steady_clock::now() - t0 > std::chrono::duration<double>(duration)) break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
+  std::fflush(stdout);
+  record(link, w, {static_cast<std::uint64_t>(frames), duration, &g_stop});
   link.stop();
-  w.flush();
   const LinkStats st = link.stats();
+  if (st.have_info) {
+    std::printf("device: %s uid %08x, %u/%u counts per rev (in the file's header)\n", st.info.board_id,
+                st.info.device_uid, st.info.insertion_counts_per_rev, st.info.twist_counts_per_rev);
+  }
   std::printf("%llu samples written; link: %llu lost in %llu gaps, %llu errors\n",
               static_cast<unsigned long long>(w.count()), static_cast<unsigned long long>(st.lost),
               static_cast<unsigned long long>(st.gaps), static_cast<unsigned long long>(st.errors()));
+  if (w.count() == 0) std::fprintf(stderr, "record: no samples: %s\n", why_no_samples(st).c_str());
   return w.count() > 0 ? 0 : 1;
 }
 
 // ---------------------------------------------------------------- replay
+// exit codes: 0 replayed, 2 bad input (unreadable file, refused calibration), 3 replayed but
+// the recording is damaged (every issue printed with its line)
 int cmd_replay(Args& a) {
-  const Calibration cal = calibration_arg(a);
+  const std::string cal_path = a.str("--calibration");
+  const bool force = a.flag("--force-calibration");
   const std::string out = a.str("--out");
   const auto pos = a.rest();
-  if (pos.size() != 1) throw std::invalid_argument("usage: cathlab rig replay FILE [--calibration F] [--out TRAJ]");
-  const auto samples = read_recording(pos[0]);
+  if (pos.size() != 1) {
+    throw std::invalid_argument("usage: cathlab rig replay FILE [--calibration F [--force-calibration]] [--out TRAJ]");
+  }
+  const Recording rec = read_recording(pos[0]);
+  for (const auto& w : rec.warnings) std::fprintf(stderr, "%s:%d: warning: %s\n", pos[0].c_str(), w.line, w.what.c_str());
+  Calibration cal = recording_nominal(rec);
+  if (!cal_path.empty()) {
+    cal = load_calibration(cal_path);
+    cal.force = force;
+    const std::uint32_t uid = rec.devices.empty() ? 0 : rec.devices.front().device_uid;
+    if (const std::string why = calibration_problem(cal, uid); !why.empty()) {
+      if (!force) throw std::runtime_error(why + " (the recording's box: " + pos[0] + ")");
+      std::fprintf(stderr, "replay: warning: %s\n", why.c_str());
+    }
+  }
+  std::printf("calibration: %s\n", describe_calibration(cal).c_str());
+  const auto& samples = rec.samples;
   const auto traj = replay(samples, cal);
   if (!out.empty()) {
     FILE* f = std::fopen(out.c_str(), "w");
@@ -360,15 +455,28 @@ int cmd_replay(Args& a) {
   std::printf("%zu samples; insertion %.3f..%.3f mm; final %.3f mm %.4f rad; trajectory hash %016llx\n", traj.size(),
               lo, hi, traj.empty() ? 0.0 : traj.back().insertion_mm, traj.empty() ? 0.0 : traj.back().twist_rad,
               static_cast<unsigned long long>(trajectory_hash(traj)));
+  const auto issues = check_recording(rec);
+  for (const auto& i : issues) std::fprintf(stderr, "%s:%d: damaged: %s\n", pos[0].c_str(), i.line, i.what.c_str());
+  if (!issues.empty()) {
+    std::fprintf(stderr, "replay: %s is damaged (%zu issues): the trajectory above is not the recorded motion\n",
+                 pos[0].c_str(), issues.size());
+    return 3;
+  }
   return 0;
 }
 
 // ---------------------------------------------------------------- calibrate
-// the consumer thread keeps the latest counts while the guide waits for the user
+// the consumer thread keeps the latest counts and the index checks while the guide waits
 struct LiveCounts {
   std::atomic<std::int64_t> insertion{0};
   std::atomic<std::int64_t> twist{0};
   std::atomic<std::uint64_t> samples{0};
+  std::mutex m;
+  IndexChecker index;  // under m
+  IndexAxisStats twist_index() {
+    std::lock_guard<std::mutex> lock(m);
+    return index.twist();
+  }
 };
 
 int cmd_calibrate(Args& a) {
@@ -378,13 +486,14 @@ int cmd_calibrate(Args& a) {
   const int passes = static_cast<int>(a.num("--passes", 5));
   const double turns = a.num("--turns", 5.0);
   const int twist_passes = static_cast<int>(a.num("--twist-passes", 3));
-  const double wheel_mm = a.num("--wheel-mm", 20.0);
+  const double wheel_mm = a.num("--wheel-mm", 0.0);  // 0: the diameter the device reports
   const double sim_slip = a.num("--sim-slip", 0.005);
   const std::string out = a.str("--out", "rig-calibration.json");
   a.rest();
-  if (length_mm <= 0 || passes < 1 || turns <= 0 || twist_passes < 1 || wheel_mm <= 0) {
-    throw std::invalid_argument("--length-mm, --passes, --turns, --twist-passes and --wheel-mm must be positive");
+  if (length_mm <= 0 || passes < 1 || turns <= 0 || twist_passes < 1 || wheel_mm < 0) {
+    throw std::invalid_argument("--length-mm, --passes, --turns and --twist-passes must be positive, --wheel-mm >= 0");
   }
+  install_signals();
 
   // --simulate: an in-process simulated rig whose wheel "slips" by up to --sim-slip per pass
   std::unique_ptr<SimRig> sim;
@@ -407,6 +516,10 @@ int cmd_calibrate(Args& a) {
       RigSample s;
       while (link.pop(s)) {
         t.apply(s);
+        {
+          std::lock_guard<std::mutex> lock(live.m);
+          live.index.apply(s);
+        }
         live.insertion.store(t.state().insertion_counts);
         live.twist.store(t.state().twist_counts);
         live.samples.fetch_add(1);
@@ -423,17 +536,26 @@ int cmd_calibrate(Args& a) {
   // wait for the rig
   for (int i = 0; i < 500 && live.samples.load() == 0; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   if (live.samples.load() == 0) {
-    const std::string e = link.stats().last_error;
+    const LinkStats st = link.stats();
     stop_all();
-    std::fprintf(stderr, "calibrate: no frames from the rig: %s\n", e.c_str());
+    std::fprintf(stderr, "calibrate: no frames from the rig: %s\n", why_no_samples(st).c_str());
     return 1;
   }
   const LinkStats st0 = link.stats();
-  const Calibration nominal =
-      nominal_calibration(st0.info.insertion_counts_per_rev, st0.info.twist_counts_per_rev, wheel_mm);
-  std::printf("rig: %s firmware %s, %u / %u counts per rev; nominal %.6f mm/count (wheel %.1f mm), %.6f rad/count\n",
-              st0.info.board_id, st0.info.firmware_version, st0.info.insertion_counts_per_rev,
-              st0.info.twist_counts_per_rev, nominal.insertion.scale, wheel_mm, nominal.twist.scale);
+  wire::DeviceInfo geometry = st0.info;
+  if (wheel_mm > 0) geometry.insertion_wheel_diameter_um = static_cast<std::uint32_t>(std::llround(wheel_mm * 1000.0));
+  const Calibration nominal = nominal_calibration(geometry);
+  {
+    std::lock_guard<std::mutex> lock(live.m);
+    live.index.set_counts_per_rev(st0.info.insertion_counts_per_rev, st0.info.twist_counts_per_rev);
+  }
+  std::printf("rig: %s firmware %s uid %08x, %u / %u counts per rev\n", st0.info.board_id, st0.info.firmware_version,
+              st0.info.device_uid, st0.info.insertion_counts_per_rev, st0.info.twist_counts_per_rev);
+  std::printf("calibration: %s%s\n", describe_calibration(nominal).c_str(),
+              wheel_mm > 0 ? " (wheel diameter from --wheel-mm)" : "");
+  if (st0.status_at_connect != 0) {
+    std::printf("device reported at connect: %s\n", describe_status(st0.status_at_connect).c_str());
+  }
 
   std::mt19937_64 rng(42);
   std::uniform_real_distribution<double> slip(0.0, sim_slip);
@@ -445,51 +567,97 @@ int cmd_calibrate(Args& a) {
       return true;
     }
     std::string line;
-    return static_cast<bool>(std::getline(std::cin, line));
+    return static_cast<bool>(std::getline(std::cin, line)) && !g_stop.load();
   };
-  // waits until the rig has been still for 100 ms, so a pass is read after the motion ended
-  auto settled = [&](const std::atomic<std::int64_t>& v) {
-    std::int64_t last = v.load();
-    for (int still = 0; still < 20;) {
+  // the count once the rig has held still (samples arriving, count unchanged for 300 ms); says
+  // what it is waiting for while it waits. nullopt: interrupted.
+  auto hold_still = [&](const std::atomic<std::int64_t>& v) -> std::optional<std::int64_t> {
+    std::printf("    hold still ...");
+    std::fflush(stdout);
+    StillnessDetector still;
+    const std::int64_t t0 = Link::now_ns();
+    std::int64_t next_hint = t0 + 3000000000;
+    while (!g_stop.load()) {
+      const std::int64_t now = Link::now_ns();
+      const std::int64_t c = v.load();
+      if (still.feed(now, c, live.samples.load())) {
+        std::printf(" read %lld\n", static_cast<long long>(c));
+        return c;
+      }
+      if (now > next_hint) {
+        next_hint = now + 3000000000;
+        const LinkStats st = link.stats();
+        if (st.state != LinkState::kStreaming) {
+          std::printf("\n    waiting for the rig: link %s (%s)", link_state_name(st.state), st.last_error.c_str());
+        } else {
+          std::printf("\n    waiting for the counts to stop changing (now %lld): let go of the catheter and hub",
+                      static_cast<long long>(c));
+        }
+        std::fflush(stdout);
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(5));
-      const std::int64_t now = v.load();
-      still = now == last ? still + 1 : 0;
-      last = now;
     }
-    return last;
+    return std::nullopt;
   };
 
-  std::vector<CalibrationPass> ins_passes;
-  std::printf("\ninsertion: mark %.0f mm on the catheter. For each pass: line the first mark up with the wheel, "
-              "press Enter, push the catheter in until the second mark, press Enter.\n", length_mm);
-  for (int i = 0; i < passes; ++i) {
-    if (!wait_enter("  pass " + std::to_string(i + 1) + "/" + std::to_string(passes) + ": at the first mark, Enter ")) break;
-    const std::int64_t c0 = settled(live.insertion);
-    if (sim) {
-      sim->step(std::llround(length_mm / nominal.insertion.scale * (1.0 - slip(rng))), 0, 200);
+  // one axis's passes: start read still, the motion, the end read still, then judged; a
+  // rejected pass is done again (up to `wanted` + 5 attempts in all)
+  auto do_passes = [&](const char* axis, int wanted, const std::atomic<std::int64_t>& v, double reference,
+                       double expected_counts, const std::string& start_prompt, const std::string& move_prompt,
+                       const std::string& end_prompt, const std::function<void()>& sim_move,
+                       const std::function<void(std::int64_t, const IndexAxisStats&)>& on_accept) {
+    std::vector<CalibrationPass> kept;
+    for (int attempt = 0; static_cast<int>(kept.size()) < wanted && attempt < wanted + 5; ++attempt) {
+      const std::string n = std::to_string(kept.size() + 1) + "/" + std::to_string(wanted);
+      if (!wait_enter("  " + std::string(axis) + " pass " + n + ": " + start_prompt + ", Enter ")) break;
+      const auto c0 = hold_still(v);
+      if (!c0) break;
+      const IndexAxisStats before = live.twist_index();
+      std::printf("    now %s\n", move_prompt.c_str());
+      if (sim) sim_move();
+      if (!wait_enter("    " + end_prompt + ", Enter ")) break;
+      const auto c1 = hold_still(v);
+      if (!c1) break;
+      const std::int64_t c = *c1 - *c0;
+      const PassVerdict verdict = judge_pass(c, expected_counts, kept);
+      if (sim) sim->step(std::string(axis) == "insertion" ? -c : 0, std::string(axis) == "twist" ? -c : 0, 50);
+      if (!verdict.accepted) {
+        std::printf("    pass rejected: %s; again\n", verdict.reason.c_str());
+        continue;
+      }
+      kept.push_back({c, reference});
+      std::printf("    %lld counts (%.6f per count)\n", static_cast<long long>(c), reference / static_cast<double>(c));
+      if (on_accept) on_accept(c, before);
     }
-    if (!wait_enter("  pushed to the second mark, Enter ")) break;
-    const std::int64_t c1 = settled(live.insertion);
-    ins_passes.push_back({c1 - c0, length_mm});
-    std::printf("    %lld counts (%.4f mm/count)\n", static_cast<long long>(c1 - c0),
-                length_mm / std::fabs(static_cast<double>(c1 - c0 == 0 ? 1 : c1 - c0)));
-    if (sim) sim->step(-(c1 - c0), 0, 50);  // pull back for the next pass
-  }
-  std::vector<CalibrationPass> tw_passes;
-  std::printf("\ntwist: mark the hub. For each pass: press Enter, turn the hub %.0f full turns clockwise (seen from "
-              "the user), press Enter.\n", turns);
-  for (int i = 0; i < twist_passes; ++i) {
-    if (!wait_enter("  pass " + std::to_string(i + 1) + "/" + std::to_string(twist_passes) + ": Enter ")) break;
-    const std::int64_t c0 = settled(live.twist);
-    if (sim) sim->step(0, std::llround(2.0 * std::numbers::pi * turns / nominal.twist.scale), 200);
-    if (!wait_enter("  turned, Enter ")) break;
-    const std::int64_t c1 = settled(live.twist);
-    tw_passes.push_back({c1 - c0, 2.0 * std::numbers::pi * turns});
-    std::printf("    %lld counts\n", static_cast<long long>(c1 - c0));
-  }
+    return kept;
+  };
+
+  std::printf("\ninsertion: mark %.0f mm on the catheter. Each pass: line the first mark up with the wheel, press "
+              "Enter and hold still until the count is read, push the catheter in to the second mark, press Enter "
+              "and hold still again.\n",
+              length_mm);
+  const auto ins_passes = do_passes(
+      "insertion", passes, live.insertion, length_mm, length_mm / nominal.insertion.scale,
+      "line the first mark up with the wheel", "push the catheter in to the second mark", "at the second mark",
+      [&] { sim->step(std::llround(length_mm / nominal.insertion.scale * (1.0 - slip(rng))), 0, 200); }, nullptr);
+
+  std::printf("\ntwist: mark the hub. Each pass: press Enter and hold still, turn the hub %.0f full turns clockwise "
+              "(seen from the user), press Enter and hold still.\n",
+              turns);
+  const double twist_rad = 2.0 * std::numbers::pi * turns;
+  std::vector<std::string> index_warnings;
+  const auto tw_passes = do_passes(
+      "twist", twist_passes, live.twist, twist_rad, twist_rad / nominal.twist.scale, "the hub at its mark",
+      "turn the hub " + std::to_string(static_cast<int>(turns)) + " full turns clockwise", "turned",
+      [&] { sim->step(0, std::llround(twist_rad / nominal.twist.scale), 200); },
+      [&](std::int64_t c, const IndexAxisStats& before) {
+        // the index: one pulse per encoder revolution over the pass, each on the same grid
+        const std::string why = check_index_pass(before, live.twist_index(), c, st0.info.twist_counts_per_rev);
+        std::printf("    index: %s\n", why.empty() ? "one pulse per revolution, on the grid" : ("! " + why).c_str());
+        if (!why.empty()) index_warnings.push_back(why);
+      });
   const LinkStats st = link.stats();
   stop_all();
-
   const AxisFit fi = fit_axis(ins_passes, {}, nominal.insertion.scale, "mm");
   const AxisFit ft = fit_axis(tw_passes, {}, nominal.twist.scale, "rad");
   auto report = [](const char* name, const AxisFit& f, const char* unit) {
@@ -514,13 +682,16 @@ int cmd_calibrate(Args& a) {
     std::fprintf(stderr, "calibrate: nothing written\n");
     return 1;
   }
+  for (const auto& w : index_warnings) std::printf("twist index: ! %s\n", w.c_str());
   Calibration cal;
   cal.insertion = fi.cal;
   cal.twist = ft.cal;
   cal.device_uid = st.info.device_uid;
-  cal.note = std::string(st.info.board_id) + (fi.bad || ft.bad ? " (flagged: check the wheel)" : "");
+  cal.note = st.info.board_id;
+  cal.flagged_bad = fi.bad || ft.bad;
   save_calibration(out, cal);
-  std::printf("wrote %s\n", out.c_str());
+  std::printf("wrote %s%s\n", out.c_str(),
+              cal.flagged_bad ? " flagged bad: the tools refuse it without --force-calibration" : "");
   return fi.bad || ft.bad ? 3 : 0;
 }
 
@@ -559,12 +730,14 @@ void usage() {
       "usage: cathlab rig <tool> [options]\n\n"
       "  list\n"
       "  simulate  [--link PATH] [--rate HZ] [--script FILE | --replay REC | --still] [--loop]\n"
-      "            [--drop P] [--corrupt P] [--seed N] [--protocol V] [--duration S] [--wheel-mm D]\n"
-      "  monitor   [--port P] [--calibration F] [--rate HZ] [--duration S]\n"
+      "            [--drop P] [--corrupt P] [--seed N] [--protocol V] [--duration S]\n"
+      "            [--wheel-mm 20] [--insertion-cpr 4096] [--twist-cpr 4096]\n"
+      "  monitor   [--port P] [--calibration F [--force-calibration]] [--rate HZ] [--duration S]\n"
       "  calibrate [--port P] [--length-mm 100] [--passes 5] [--turns 5] [--twist-passes 3]\n"
-      "            [--wheel-mm 20] [--out rig-calibration.json] [--simulate [--sim-slip 0.005]]\n"
+      "            [--wheel-mm D (default: the device's)] [--out rig-calibration.json]\n"
+      "            [--simulate [--sim-slip 0.005]]\n"
       "  record    --out FILE [--port P] [--rate HZ] [--duration S] [--frames N]\n"
-      "  replay    FILE [--calibration F] [--out TRAJ]\n"
+      "  replay    FILE [--calibration F [--force-calibration]] [--out TRAJ]   (exit 3: damaged recording)\n"
       "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]\n\n"
       "port options: --port PATH (default: the rig's USB bridge by VID/PID), --baud B, --posix | --serial\n");
 }

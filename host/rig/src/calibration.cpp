@@ -1,5 +1,7 @@
 #include "cathlab/rig/calibration.hpp"
 
+#include "cathlab/rig/box.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -28,15 +30,90 @@ void validate_axis(const AxisCalibration& a, const char* name) {
 
 }  // namespace
 
+Calibration nominal_calibration(const wire::DeviceInfo& info) {
+  Calibration c;
+  std::string fallback;
+  const auto take = [&fallback](std::uint32_t reported, std::uint32_t design, const char* what) {
+    if (reported != 0) return reported;
+    fallback += (fallback.empty() ? "" : ", ") + std::string(what);
+    return design;
+  };
+  const double ins_cpr = take(info.insertion_counts_per_rev, box::kInsertionCountsPerRev, "insertion counts per rev");
+  const double tw_cpr = take(info.twist_counts_per_rev, box::kTwistCountsPerRev, "twist counts per rev");
+  const double wheel_um = take(info.insertion_wheel_diameter_um, box::kInsertionWheelDiameterUm, "wheel diameter");
+  // the pulleys are one fact: a device reports both or neither
+  const bool pulleys = info.twist_sleeve_teeth != 0 && info.twist_encoder_teeth != 0;
+  if (!pulleys) fallback += (fallback.empty() ? "" : ", ") + std::string("twist pulleys");
+  const double sleeve = pulleys ? info.twist_sleeve_teeth : box::kTwistSleeveTeeth;
+  const double encoder = pulleys ? info.twist_encoder_teeth : box::kTwistEncoderTeeth;
+  c.insertion.scale = std::numbers::pi * (wheel_um / 1000.0) / ins_cpr;
+  // one encoder revolution is encoder/sleeve hub turns (ratio first: 1:1 pulleys leave 2π/cpr exact)
+  c.twist.scale = 2.0 * std::numbers::pi / tw_cpr * (encoder / sleeve);
+  c.device_uid = info.device_uid;
+  c.source = CalibrationSource::kNominal;
+  c.note = "nominal";
+  char buf[96];
+  if (info.board_id[0] == '\0' && info.device_uid == 0) {
+    c.origin = "the box design (no DeviceInfo)";
+  } else {
+    std::snprintf(buf, sizeof buf, "DeviceInfo of %s uid %08x", info.board_id[0] != '\0' ? info.board_id : "?",
+                  info.device_uid);
+    c.origin = buf;
+  }
+  c.fallback = fallback;
+  return c;
+}
+
+Calibration nominal_until_connected() {
+  Calibration c = nominal_calibration(wire::DeviceInfo{});
+  c.origin = "the box design until a box reports its DeviceInfo";
+  c.fallback.clear();
+  return c;
+}
+
 Calibration nominal_calibration(std::uint32_t insertion_counts_per_rev, std::uint32_t twist_counts_per_rev,
                                 double wheel_diameter_mm) {
-  Calibration c;
-  const double ic = insertion_counts_per_rev > 0 ? insertion_counts_per_rev : 4096.0;
-  const double tc = twist_counts_per_rev > 0 ? twist_counts_per_rev : 4096.0;
-  c.insertion.scale = std::numbers::pi * wheel_diameter_mm / ic;
-  c.twist.scale = 2.0 * std::numbers::pi / tc;
-  c.note = "nominal";
+  wire::DeviceInfo info = cathlab_rig_DeviceInfo_init_zero;
+  info.insertion_counts_per_rev = insertion_counts_per_rev;
+  info.twist_counts_per_rev = twist_counts_per_rev;
+  info.insertion_wheel_diameter_um = static_cast<std::uint32_t>(std::llround(wheel_diameter_mm * 1000.0));
+  info.twist_sleeve_teeth = 1;
+  info.twist_encoder_teeth = 1;
+  Calibration c = nominal_calibration(info);
+  c.origin = "the given geometry";
   return c;
+}
+
+std::string describe_calibration(const Calibration& c) {
+  char scales[96];
+  std::snprintf(scales, sizeof scales, "%.6f mm/count, %.6f rad/count", c.insertion.value_per_count(),
+                c.twist.value_per_count());
+  if (c.source == CalibrationSource::kNominal) {
+    std::string s = "nominal from " + c.origin + ": " + scales;
+    if (!c.fallback.empty()) s += " (" + c.fallback + " not reported by the device: from the box design)";
+    return s;
+  }
+  char fitted[96];
+  std::snprintf(fitted, sizeof fitted, "fitted on box uid %08x, %d + %d passes", c.device_uid, c.insertion.passes,
+                c.twist.passes);
+  std::string s = c.origin + " (" + (c.device_uid != 0 || c.insertion.passes > 0 ? fitted : "not tied to a box") +
+                  "): " + scales;
+  if (c.flagged_bad) s += "; FLAGGED BAD by calibrate";
+  if (c.force) s += "; used by --force-calibration";
+  return s;
+}
+
+std::string calibration_problem(const Calibration& c, std::uint32_t device_uid) {
+  if (c.source != CalibrationSource::kFile) return "";
+  std::string p;
+  if (c.flagged_bad) p = "calibration " + c.origin + " was flagged bad by calibrate (check the wheel and recalibrate)";
+  if (device_uid != 0 && c.device_uid != 0 && c.device_uid != device_uid) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "was made on box uid %08x, the connected box is uid %08x", c.device_uid, device_uid);
+    p += (p.empty() ? "calibration " + c.origin + " " : "; it ") + buf;
+  }
+  if (!p.empty()) p += ": recalibrate (cathlab rig calibrate), or pass --force-calibration to use it anyway";
+  return p;
 }
 
 void validate(const Calibration& c) {

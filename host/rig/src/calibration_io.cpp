@@ -98,6 +98,12 @@ Calibration parse_calibration(const std::string& text, const std::string& origin
     if (!root["note"].is_string()) fail(origin, "note", "must be a string");
     c.note = root["note"].get<std::string>();
   }
+  if (root.contains("flagged_bad")) {
+    if (!root["flagged_bad"].is_boolean()) fail(origin, "flagged_bad", "must be true or false");
+    c.flagged_bad = root["flagged_bad"].get<bool>();
+  }
+  c.source = CalibrationSource::kFile;
+  c.origin = origin;
   return c;
 }
 
@@ -116,6 +122,7 @@ std::string calibration_to_json(const Calibration& c) {
   root["version"] = kCalibrationVersion;
   root["device_uid"] = c.device_uid;
   root["note"] = c.note;
+  root["flagged_bad"] = c.flagged_bad;
   root["insertion"] = axis_json(c.insertion, "mm_per_count");
   root["twist"] = axis_json(c.twist, "rad_per_count");
   return root.dump(2) + "\n";

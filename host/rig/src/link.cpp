@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <stdexcept>
 
+#include "cathlab/rig/calibration.hpp"
 #include "cathlab/wire/protocol_version.hpp"
 #include "cathlab/wire/sequence.hpp"
 
@@ -44,6 +45,16 @@ struct Link::Connection {
   // otherwise look like a stall between the last old-period frame and the first new one
   std::int64_t requested_period_ns{0};
   std::vector<std::uint8_t> pending;  // bytes read after the DeviceInfo in the handshake's last read
+  // the connected box, stamped on every sample
+  std::uint32_t device_uid{0};
+  double nominal_mm_per_count{0.0};
+  double nominal_rad_per_count{0.0};
+  void identify(const wire::DeviceInfo& info) {
+    const Calibration n = nominal_calibration(info);
+    device_uid = info.device_uid;
+    nominal_mm_per_count = n.insertion.scale;
+    nominal_rad_per_count = n.twist.scale;
+  }
 };
 
 void validate(const LinkConfig& c) {
@@ -272,6 +283,8 @@ bool Link::handshake(BytePort& port, Connection& c) {
           return false;
         }
         c.have_info = true;
+        c.identify(info);
+        acc_.status_at_connect = info.status;
         if (info.sample_rate_hz > 0) c.period_ns = 1000000000 / std::int64_t{info.sample_rate_hz};
         if (cfg_.rate_hz != 0 && cfg_.rate_hz != info.sample_rate_hz) {
           if (cfg_.rate_hz < info.min_rate_hz || cfg_.rate_hz > info.max_rate_hz) {
@@ -286,6 +299,8 @@ bool Link::handshake(BytePort& port, Connection& c) {
             if (!write_command(port, sr)) return false;
           }
         }
+        // the device's sticky bits are kept above; from here the frames show this session's
+        if (info.status != 0 && !write_command(port, command_of(cathlab_rig_HostCommand_clear_status_tag))) return false;
         if (!write_command(port, command_of(cathlab_rig_HostCommand_start_stream_tag))) return false;
         ++acc_.connects;
         ++epoch_;
@@ -350,13 +365,22 @@ void Link::on_message(BytePort& port, Connection& c, const wire::DeviceMessage& 
       s.insertion_index = Counts(f.insertion_index_counts);
       s.twist_index = Counts(f.twist_index_counts);
       s.epoch = epoch_;
+      s.device_uid = c.device_uid;
+      s.nominal_mm_per_count = c.nominal_mm_per_count;
+      s.nominal_rad_per_count = c.nominal_rad_per_count;
       if (!queue_.push(s)) ++acc_.queue_overflows;
       return;
     }
     case cathlab_rig_DeviceMessage_info_tag:
       acc_.info = m.body.info;
-      // a device that sends DeviceInfo on its own has reset; ask it to stream again
-      if (!m.body.info.streaming) write_command(port, command_of(cathlab_rig_HostCommand_start_stream_tag));
+      c.identify(m.body.info);
+      // a device that sends DeviceInfo on its own has reset: keep what it reports, clear it,
+      // and ask it to stream again
+      if (!m.body.info.streaming) {
+        acc_.status_at_connect = m.body.info.status;
+        if (m.body.info.status != 0) write_command(port, command_of(cathlab_rig_HostCommand_clear_status_tag));
+        write_command(port, command_of(cathlab_rig_HostCommand_start_stream_tag));
+      }
       return;
     case cathlab_rig_DeviceMessage_pong_tag:
       if (c.ping_outstanding && m.body.pong.token == c.ping_token) {

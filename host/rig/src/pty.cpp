@@ -1,6 +1,7 @@
 #include "cathlab/rig/pty.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -52,9 +53,35 @@ void Pty::hangup() {
   master_ = -1;
 }
 
+void check_link_replaceable(const std::string& link) {
+  struct stat st{};
+  if (::lstat(link.c_str(), &st) != 0) {
+    if (errno == ENOENT) return;
+    throw PortError(link + ": " + std::strerror(errno));
+  }
+  const std::string keep = ": refusing to replace it (remove it yourself, or choose another --link)";
+  if (S_ISDIR(st.st_mode)) throw PortError(link + " is a directory" + keep);
+  if (!S_ISLNK(st.st_mode)) throw PortError(link + " exists and is not a symlink" + keep);
+  char buf[4096];
+  const ssize_t n = ::readlink(link.c_str(), buf, sizeof buf - 1);
+  if (n < 0) throw PortError(link + ": readlink: " + std::strerror(errno));
+  const std::string target(buf, static_cast<std::size_t>(n));
+  struct stat t{};
+  const bool exists = ::stat(target.c_str(), &t) == 0;
+  if (target.rfind("/dev/pts/", 0) != 0) throw PortError(link + " is a link to " + target + ", not to a pty" + keep);
+  if (exists) {
+    throw PortError(link + " is a live link to " + target + " (another simulated rig running?)" + keep);
+  }
+}
+
 void update_symlink(const std::string& link, const std::string& target) {
   const std::string tmp = link + ".tmp";
-  ::unlink(tmp.c_str());
+  // the temporary name is this tool's: only a symlink left there by an earlier run is removed
+  struct stat st{};
+  if (::lstat(tmp.c_str(), &st) == 0) {
+    if (!S_ISLNK(st.st_mode)) throw PortError(tmp + " exists and is not a symlink: refusing to replace it");
+    ::unlink(tmp.c_str());
+  }
   if (::symlink(target.c_str(), tmp.c_str()) != 0) {
     throw PortError("symlink " + tmp + ": " + std::strerror(errno));
   }

@@ -1,7 +1,5 @@
 #include "cathlab/rig/rig_input.hpp"
 
-#include <cstdio>
-
 namespace cathlab::rig {
 
 RigInput::RigInput(LinkConfig link, Calibration cal, TrackerConfig tracker)
@@ -16,14 +14,13 @@ const RigState& RigInput::update() {
   return tracker_.state();
 }
 
-std::string RigInput::calibration_warning() const {
+std::string RigInput::calibration_source() const {
+  const Calibration& active = tracker_.calibration();
   const LinkStats st = link_.stats();
-  const std::uint32_t want = tracker_.calibration().device_uid;
-  if (!st.have_info || want == 0 || st.info.device_uid == want) return "";
-  char buf[160];
-  std::snprintf(buf, sizeof buf, "calibration was made on box %08x, connected box is %08x: recalibrate", want,
-                st.info.device_uid);
-  return buf;
+  if (tracker_.requested().source == CalibrationSource::kNominal && st.have_info && st.info.device_uid == active.device_uid) {
+    return describe_calibration(nominal_calibration(st.info));
+  }
+  return describe_calibration(active);
 }
 
 }  // namespace cathlab::rig

@@ -1,16 +1,67 @@
 #include "cathlab/rig/rig_state.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <stdexcept>
 
 namespace cathlab::rig {
 
-RigTracker::RigTracker(Calibration cal, TrackerConfig cfg) : cal_(std::move(cal)), cfg_(cfg) {
+RigTracker::RigTracker(Calibration cal, TrackerConfig cfg) : cal_(std::move(cal)), active_(cal_), cfg_(cfg) {
   validate(cal_);
   if (cfg_.max_counts_per_sample <= 0) throw std::invalid_argument("TrackerConfig.max_counts_per_sample: must be > 0");
 }
 
+void RigTracker::choose_scales(bool carry_position) {
+  Calibration next = cal_;
+  problem_.clear();
+  if (device_mm_per_count_ > 0.0 && device_rad_per_count_ > 0.0) {
+    const std::string why = calibration_problem(cal_, device_uid_);
+    if (cal_.source == CalibrationSource::kNominal || (!why.empty() && !cal_.force)) {
+      // the connected box's own nominal scales
+      next.insertion = AxisCalibration{device_mm_per_count_, 1};
+      next.twist = AxisCalibration{device_rad_per_count_, 1};
+      next.device_uid = device_uid_;
+      next.source = CalibrationSource::kNominal;
+      if (cal_.source == CalibrationSource::kFile) {
+        char uid[16];
+        std::snprintf(uid, sizeof uid, "%08x", device_uid_);
+        next.origin = std::string("box uid ") + uid + " (file refused)";
+        problem_ = "not used: " + why;
+      } else if (cal_.device_uid != device_uid_) {
+        char uid[16];
+        std::snprintf(uid, sizeof uid, "%08x", device_uid_);
+        next.origin = std::string("DeviceInfo of box uid ") + uid;
+        next.fallback.clear();
+      }
+    } else if (!why.empty()) {
+      problem_ = "used anyway (--force-calibration): " + why;
+    }
+  }
+  // another box: carry the held position over in mm / rad, so the catheter does not move
+  const double ins_was = active_.insertion.value_per_count();
+  const double tw_was = active_.twist.value_per_count();
+  if (carry_position && ins_was != next.insertion.value_per_count()) {
+    state_.insertion_counts =
+        std::llround(static_cast<double>(state_.insertion_counts) * ins_was / next.insertion.value_per_count());
+  }
+  if (carry_position && tw_was != next.twist.value_per_count()) {
+    state_.twist_counts =
+        std::llround(static_cast<double>(state_.twist_counts) * tw_was / next.twist.value_per_count());
+  }
+  active_ = std::move(next);
+  update_units();
+}
+
 void RigTracker::apply(const RigSample& s) {
+  if (s.nominal_mm_per_count > 0.0 &&
+      (s.device_uid != device_uid_ || s.nominal_mm_per_count != device_mm_per_count_ ||
+       s.nominal_rad_per_count != device_rad_per_count_)) {
+    device_uid_ = s.device_uid;
+    device_mm_per_count_ = s.nominal_mm_per_count;
+    device_rad_per_count_ = s.nominal_rad_per_count;
+    choose_scales(true);
+  }
   if (!have_ref_ || s.epoch != epoch_) {
     if (have_ref_) ++rezeros_;
   } else {
@@ -45,12 +96,12 @@ void RigTracker::zero() {
 void RigTracker::set_calibration(const Calibration& cal) {
   validate(cal);
   cal_ = cal;
-  update_units();
+  choose_scales(false);  // a new calibration of the same counts: they read differently now
 }
 
 void RigTracker::update_units() {
-  state_.insertion = cal_.insertion_mm(state_.insertion_counts);
-  state_.twist = cal_.twist_rad(state_.twist_counts);
+  state_.insertion = active_.insertion_mm(state_.insertion_counts);
+  state_.twist = active_.twist_rad(state_.twist_counts);
 }
 
 }  // namespace cathlab::rig

@@ -19,36 +19,31 @@ std::int64_t steady_us() {
 
 constexpr int kBurst = 8;  // ticks between uart drains while catching up
 
-}  // namespace
-
-void validate(const SimDeviceConfig& c) {
-  if (c.rate_hz < fw::kMinRateHz || c.rate_hz > fw::kMaxRateHz)
-    throw std::invalid_argument("SimDeviceConfig.rate_hz: must be in [" + std::to_string(fw::kMinRateHz) + ", " +
-                                std::to_string(fw::kMaxRateHz) + "] Hz (the firmware's range)");
-  fw::sim::SimBoardConfig b;
-  b.board_id = c.board_id;
-  b.counts_per_rev[fw::kInsertion] = c.insertion_counts_per_rev;
-  b.counts_per_rev[fw::kTwist] = c.twist_counts_per_rev;
-  try {
-    fw::sim::validate(b);
-  } catch (const std::invalid_argument& e) {
-    throw std::invalid_argument(std::string("SimDeviceConfig: ") + e.what());
-  }
-}
-
-namespace {
-
 fw::sim::SimBoardConfig board_config(const SimDeviceConfig& c) {
   fw::sim::SimBoardConfig b;
   b.board_id = c.board_id;
   b.counts_per_rev[fw::kInsertion] = c.insertion_counts_per_rev;
   b.counts_per_rev[fw::kTwist] = c.twist_counts_per_rev;
   b.device_uid = c.device_uid;
+  b.insertion_wheel_diameter_um = c.insertion_wheel_diameter_um;
+  b.twist_sleeve_teeth = c.twist_sleeve_teeth;
+  b.twist_encoder_teeth = c.twist_encoder_teeth;
   b.bench_encoder = c.bench_encoder;
   return b;
 }
 
 }  // namespace
+
+void validate(const SimDeviceConfig& c) {
+  if (c.rate_hz < fw::kMinRateHz || c.rate_hz > fw::kMaxRateHz)
+    throw std::invalid_argument("SimDeviceConfig.rate_hz: must be in [" + std::to_string(fw::kMinRateHz) + ", " +
+                                std::to_string(fw::kMaxRateHz) + "] Hz (the firmware's range)");
+  try {
+    fw::sim::validate(board_config(c));
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string("SimDeviceConfig: ") + e.what());
+  }
+}
 
 SimFirmware::SimFirmware(const SimDeviceConfig& cfg) {
   validate(cfg);
@@ -59,6 +54,21 @@ SimFirmware::SimFirmware(const SimDeviceConfig& cfg) {
 }
 
 SimFirmware::~SimFirmware() = default;
+
+wire::DeviceInfo device_info(const SimDeviceConfig& c) {
+  SimFirmware fw(c);
+  const std::vector<std::uint8_t> boot = fw.feed(nullptr, 0, 0);
+  wire::DeviceMessageDecoder d;
+  d.push(wire::kDelimiter);
+  for (const std::uint8_t b : boot) {
+    if (d.push(b) && d.message().which_body == cathlab_rig_DeviceMessage_info_tag) {
+      wire::DeviceInfo info = d.message().body.info;
+      info.protocol_version = c.protocol_version;  // as SimRig rewrites it on the wire
+      return info;
+    }
+  }
+  throw std::logic_error("simulated firmware sent no DeviceInfo at power-on");
+}
 
 std::vector<std::uint8_t> SimFirmware::feed(const std::uint8_t* data, std::size_t n, TimeUs now_us) {
   board_->receive(data, n);
@@ -76,6 +86,7 @@ std::uint64_t SimFirmware::commands() const {
 SimRig::SimRig(SimRigConfig cfg) : cfg_(std::move(cfg)), rng_(cfg_.faults.seed) {
   validate(cfg_.device);
   faults_ = cfg_.faults;
+  if (!cfg_.symlink.empty()) check_link_replaceable(cfg_.symlink);
   open_pty();
   board_ = std::make_unique<fw::sim::SimBoard>(
       board_config(cfg_.device), [this] { return tx_free(); }, [this](const std::uint8_t* p, std::size_t n) { on_tx(p, n); });

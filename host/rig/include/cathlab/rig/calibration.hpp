@@ -1,9 +1,10 @@
 // calibration — encoder counts → physical units, and fitting it from marked passes.
 //
 // The box measures insertion with a friction wheel pressed on the catheter and twist with an
-// encoder on the hub. Nominal scales follow from the geometry (π·d_wheel / counts_per_rev,
-// 2π / counts_per_rev), but the wheel's effective diameter depends on the catheter (French
-// size, coating, pressure), and a friction wheel slips. So the user calibrates:
+// encoder geared to the hub. Nominal scales follow from the geometry the box reports in its
+// DeviceInfo (π·d_wheel / counts_per_rev; 2π / counts_per_rev · encoder_teeth / sleeve_teeth),
+// but the wheel's effective diameter depends on the catheter (French size, coating, pressure),
+// and a friction wheel slips. So the user calibrates:
 //
 //   insertion: pass a marked length L_i (e.g. 100 mm) through the wheel n times; pass i reads
 //              c_i counts (signed).
@@ -27,6 +28,7 @@
 #include <vector>
 
 #include "cathlab/units.hpp"
+#include "cathlab/wire/codec.hpp"
 
 namespace cathlab::rig {
 
@@ -39,11 +41,22 @@ struct AxisCalibration {
   double value_per_count() const { return scale * direction; }
 };
 
+// kNominal follows the connected box: a RigTracker holding one takes the nominal scales of
+// whichever box's samples it gets (RigSample carries them); kFile is fixed.
+enum class CalibrationSource : std::uint8_t { kNominal, kFile };
+
 struct Calibration {
   AxisCalibration insertion;  // scale in mm/count
   AxisCalibration twist;      // scale in rad/count
   std::uint32_t device_uid{0};  // 0 = not tied to a box
   std::string note;
+  bool flagged_bad{false};      // calibrate judged the wheel or encoder bad (file field)
+  CalibrationSource source{CalibrationSource::kNominal};
+  // not in the file: where the scales came from ("DeviceInfo of <board> uid <hex>", the box
+  // design, or the file's path), for describe_calibration() and the refusal messages
+  std::string origin;
+  std::string fallback;  // nominal: what the device did not report and the box design supplied
+  bool force{false};     // not in the file: the user chose to use it despite calibration_problem()
 
   Millimetres insertion_mm(std::int64_t counts) const {
     return Millimetres(static_cast<double>(counts) * insertion.value_per_count());
@@ -51,9 +64,27 @@ struct Calibration {
   Radians twist_rad(std::int64_t counts) const { return Radians(static_cast<double>(counts) * twist.value_per_count()); }
 };
 
-// nominal scales from the geometry: wheel diameter [mm] and counts per revolution (x4 decoding)
+// the nominal scales of the box that sent `info`: insertion π·wheel_diameter / counts_per_rev,
+// twist 2π / counts_per_rev · encoder_teeth / sleeve_teeth. A field the device reports as 0
+// (firmware older than the mechanics fields) comes from the design of a box built from this
+// repository (box.hpp), and `fallback` names it.
+Calibration nominal_calibration(const wire::DeviceInfo& info);
+// what a tool uses without a calibration file: the box design's nominal scales until the first
+// sample names the connected box, whose scales a RigTracker then takes
+Calibration nominal_until_connected();
+// the same for a geometry given directly (tests, simulated boxes): a DeviceInfo with these
+// fields, twist pulleys 1:1
 Calibration nominal_calibration(std::uint32_t insertion_counts_per_rev, std::uint32_t twist_counts_per_rev,
                                 double wheel_diameter_mm = 20.0);
+
+// one line for every tool: "nominal from DeviceInfo of qemu-netduino2 uid 5100cafe: 0.031416
+// mm/count, 0.001534 rad/count" or "cal.json (fitted on box uid 5100cafe, 5 + 3 passes): ..."
+std::string describe_calibration(const Calibration& c);
+
+// why a calibration must not be used on the box with uid `device_uid` (0 = not known yet): it
+// was flagged bad by calibrate, or made on another box. Empty if fine or nominal. Names the
+// file, both uids and the way to override (--force-calibration).
+std::string calibration_problem(const Calibration& c, std::uint32_t device_uid);
 
 // throws std::invalid_argument naming the field (scale <= 0 or not finite, direction not ±1, ...)
 void validate(const Calibration& c);

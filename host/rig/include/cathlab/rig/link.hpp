@@ -16,6 +16,9 @@
 //    reset stops streaming); after stall_reconnect_ms the port is dropped and reopened.
 //  - unplug: the port reports kClosed → kDown; the opener is retried every
 //    reconnect_interval_ms until the rig is back.
+// After the handshake the link sends clear_status, so the frames' sticky status shows only what
+// happens in this session; what the device had set before (DeviceInfo.status at connect, or in
+// the DeviceInfo a restarted device sends) is kept in LinkStats::status_at_connect.
 // Every connection (and a device restart seen as seq going backwards) gets a new epoch; the
 // consumer's RigTracker re-zeroes against its held state at an epoch change, so the motion
 // never jumps (rig_state.hpp).
@@ -50,6 +53,12 @@ struct RigSample {
   std::uint32_t lost_before{0};  // frames lost (seq gap) right before this one
   Counts insertion_index{};      // counts latched at the last index pulse (INPUT_*_INDEX: new)
   Counts twist_index{};          // (not in recordings: diagnostics and the bench test)
+  // the box the sample came from, from its DeviceInfo (recordings: the file's device line):
+  // its uid and nominal scales (nominal_calibration), which a RigTracker holding a nominal
+  // calibration follows; 0 = not known
+  std::uint32_t device_uid{0};
+  double nominal_mm_per_count{0.0};
+  double nominal_rad_per_count{0.0};
 };
 
 struct LinkConfig {
@@ -97,6 +106,9 @@ struct LinkStats {
   bool have_info{false};
   bool realtime{false};             // the reader got SCHED_FIFO
   wire::DeviceInfo info{};
+  // the sticky status the device reported in its DeviceInfo at the last connect (or restart),
+  // before the link cleared it: e.g. a watchdog reset that happened before the host was there
+  std::uint32_t status_at_connect{0};
   std::string port_name;
   std::string last_error;
   std::uint64_t errors() const { return crc_errors + cobs_errors + framing_errors + decode_errors; }

@@ -38,4 +38,9 @@ class Pty {
 // same name while the simulated rig is unplugged and replugged on a new pty
 void update_symlink(const std::string& link, const std::string& target);
 
+// throws PortError naming `link` unless nothing is there or it is a stale link of a simulated
+// rig (a symlink to a pty device, /dev/pts/N, that no longer exists): a file, a directory or a
+// live link (another simulator's pty, or anything that exists) is never replaced
+void check_link_replaceable(const std::string& link);
+
 }  // namespace cathlab::rig

@@ -22,8 +22,11 @@ class RigInput {
   bool link_up() const { return link_.state() == LinkState::kStreaming; }
   std::uint64_t samples() const { return samples_; }
 
-  // non-empty when the calibration was made on another box than the one connected
-  std::string calibration_warning() const;
+  // non-empty when the calibration file is not used on the connected box (flagged bad, made on
+  // another box: its nominal scales are used instead) or used anyway by force (RigTracker::problem)
+  std::string calibration_warning() const { return tracker_.problem(); }
+  // the scales in use, in words (describe_calibration), naming the connected box for nominal ones
+  std::string calibration_source() const;
 
   Link& link() { return link_; }
   RigTracker& tracker() { return tracker_; }

@@ -47,6 +47,10 @@ struct SimDeviceConfig {
   std::string board_id{"cathlab-sim"};
   std::uint32_t insertion_counts_per_rev{4096};
   std::uint32_t twist_counts_per_rev{4096};
+  // the box's mechanics as its DeviceInfo reports them (0 = not reported, as old firmware)
+  std::uint32_t insertion_wheel_diameter_um{20000};
+  std::uint32_t twist_sleeve_teeth{40};
+  std::uint32_t twist_encoder_teeth{40};
   // rate at power-on: the firmware boots at 1 kHz; another rate is set as if a host had sent
   // set_rate before connecting (the firmware's range, 100..4000 Hz)
   std::uint32_t rate_hz{1000};
@@ -57,6 +61,9 @@ struct SimDeviceConfig {
 };
 // throws std::invalid_argument naming the field
 void validate(const SimDeviceConfig& c);
+// the DeviceInfo the simulated box's firmware sends at power-on (so a tool can compute the
+// nominal scales of the box it is about to simulate)
+wire::DeviceInfo device_info(const SimDeviceConfig& c);
 
 // the simulated box's firmware with no clock, pty or faults: host bytes in, device bytes out
 // (for tools that drive the wire themselves, e.g. the soak answering the handshake)
@@ -89,7 +96,8 @@ enum class FrameFate : std::uint8_t { kSent, kDropped, kCorrupted, kStalled, kUn
 struct SimRigConfig {
   SimDeviceConfig device;
   FaultConfig faults;
-  std::string symlink;       // if set: kept pointing at the current pty (removed while unplugged)
+  std::string symlink;       // if set: kept pointing at the current pty (removed while unplugged);
+                             // must not exist or be a stale link (check_link_replaceable)
   std::size_t tx_buffer_bytes{16384};
 };
 
