@@ -581,3 +581,57 @@ TEST_F(LinkTest, ARecordingPlayedIntoTheSimulatedRigComesBackTheSame) {
 
 }  // namespace
 }  // namespace cathlab::rig
+
+namespace cathlab::rig {
+namespace {
+
+TEST_F(LinkTest, RecordWritesExactlyTheFramesAskedForWithTheDeviceLine) {
+  start();
+  ASSERT_TRUE(wait_until([&] { return link_->stats().frames >= 200; }));  // more queued than asked for
+  char dir[] = "/tmp/cathlab-rec-n-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/rec.txt";
+  {
+    RecordingWriter w(path);
+    RecordLimits lim;
+    lim.frames = 50;
+    lim.duration_s = 10.0;
+    record(*link_, w, lim);
+    EXPECT_EQ(w.count(), 50u);
+  }
+  const Recording rec = read_recording(path);
+  EXPECT_EQ(rec.samples.size(), 50u);
+  ASSERT_EQ(rec.devices.size(), 1u);
+  EXPECT_STREQ(rec.devices[0].board_id, "cathlab-sim");
+  EXPECT_TRUE(check_recording(rec).empty());
+  ::unlink(path.c_str());
+  ::rmdir(dir);
+}
+
+TEST(Record, WithNoRigSaysWhyItGotNothing) {
+  LinkConfig lc;
+  lc.open = port_opener({"/tmp/cathlab-no-such-rig", PortKind::kPosix});
+  Link link(lc);
+  link.start();
+  char dir[] = "/tmp/cathlab-rec-none-XXXXXX";
+  ASSERT_NE(::mkdtemp(dir), nullptr);
+  const std::string path = std::string(dir) + "/rec.txt";
+  RecordingWriter w(path);
+  RecordLimits lim;
+  lim.duration_s = 0.3;
+  record(link, w, lim);
+  const std::string why = why_no_samples(link.stats());
+  link.stop();
+  EXPECT_EQ(w.count(), 0u);
+  EXPECT_TRUE(why.find("the link was down") != std::string::npos ||
+              why.find("the link was connecting") != std::string::npos)
+      << why;
+  EXPECT_NE(why.find("failed opens"), std::string::npos) << why;
+  EXPECT_NE(why.find("0 frames"), std::string::npos) << why;
+  EXPECT_NE(why.find("/tmp/cathlab-no-such-rig"), std::string::npos) << why;
+  ::unlink(path.c_str());
+  ::rmdir(dir);
+}
+
+}  // namespace
+}  // namespace cathlab::rig

@@ -282,12 +282,13 @@ void print_device(const LinkStats& st, bool tty) {
   }
 }
 
-// the calibration in use, naming the connected box for nominal scales
+// the calibration asked for, naming the connected box for nominal scales (a file the tracker
+// refuses is reported apart)
 std::string calibration_line(const RigTracker& t, const LinkStats& st) {
   if (t.requested().source == CalibrationSource::kNominal && st.have_info) {
     return describe_calibration(nominal_calibration(st.info));
   }
-  return describe_calibration(t.calibration());
+  return describe_calibration(t.requested());
 }
 
 int cmd_monitor(Args& a) {
@@ -396,8 +397,8 @@ int cmd_record(Args& a) {
   std::printf("recording to %s (Ctrl-C to stop)\n", out.c_str());
   std::fflush(stdout);
   record(link, w, {static_cast<std::uint64_t>(frames), duration, &g_stop});
+  const LinkStats st = link.stats();  // before stop(): the state it was in is the reason
   link.stop();
-  const LinkStats st = link.stats();
   if (st.have_info) {
     std::printf("device: %s uid %08x, %u/%u counts per rev (in the file's header)\n", st.info.board_id,
                 st.info.device_uid, st.info.insertion_counts_per_rev, st.info.twist_counts_per_rev);

@@ -222,7 +222,11 @@ int run_main(int argc, char** argv) {
     if (headless) cfg.out_dir = out_dir;
     // the rig: a real port, or the built-in simulated rig on a pty
     std::unique_ptr<rig::SimRig> sim;
-    rig::Calibration cal = cal_path.empty() ? rig::nominal_calibration(4096, 4096) : rig::load_calibration(cal_path);
+    // without a file: the connected box's nominal scales (from its DeviceInfo, taken by the
+    // tracker at connect); a file calibrate flagged bad is refused here, one made on another box
+    // is not used by the tracker (it falls back to the box's nominal scales and says why)
+    rig::Calibration cal = cal_path.empty() ? rig::nominal_until_connected() : rig::load_calibration(cal_path);
+    if (const std::string why = rig::calibration_problem(cal, 0); !why.empty()) throw std::runtime_error(why);
     rig::PortSpec spec;
     if (port.empty()) {
       rig::SimRigConfig sc;
@@ -230,7 +234,7 @@ int run_main(int argc, char** argv) {
       // this one, but a fault injected in-process would)
       sc.symlink = "/tmp/cathlab-run-rig-" + std::to_string(::getpid());
       sim = std::make_unique<rig::SimRig>(sc);
-      const rig::Calibration nominal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+      const rig::Calibration nominal = rig::nominal_calibration(rig::device_info(sc.device));
       const auto segments = script_path.empty() ? rig::parse_motion_script(session::demo_script(), "builtin demo script")
                                                 : rig::load_motion_script(script_path);
       auto motion = std::make_shared<rig::ScriptMotion>(segments, nominal.insertion.scale, nominal.twist.scale);
@@ -242,11 +246,14 @@ int run_main(int argc, char** argv) {
       cfg.simulated_rig = true;
       std::printf("run: simulated rig on %s, %s, %.1f s\n", spec.path.c_str(),
                   script_path.empty() ? "built-in demo script" : script_path.c_str(), motion->duration_s());
+      if (cal_path.empty()) std::printf("run: calibration: %s\n", rig::describe_calibration(nominal).c_str());
     } else {
       spec.path = port;
       cfg.simulated_rig = false;
       if (headless && !frames_given) cfg.frames = static_cast<std::int64_t>(30 * cfg.frame_hz);
     }
+    if (!cal_path.empty()) std::printf("run: calibration: %s\n", rig::describe_calibration(cal).c_str());
+    else if (!sim) std::printf("run: calibration: nominal from the DeviceInfo of the box that connects\n");
     rig::LinkConfig lc;
     lc.open = rig::port_opener(spec);
     rig::Link link(lc);

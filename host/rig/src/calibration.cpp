@@ -106,7 +106,7 @@ std::string describe_calibration(const Calibration& c) {
 std::string calibration_problem(const Calibration& c, std::uint32_t device_uid) {
   if (c.source != CalibrationSource::kFile) return "";
   std::string p;
-  if (c.flagged_bad) p = "calibration " + c.origin + " was flagged bad by calibrate (check the wheel and recalibrate)";
+  if (c.flagged_bad) p = "calibration " + c.origin + " was flagged bad by calibrate (the wheel or encoder needs attention)";
   if (device_uid != 0 && c.device_uid != 0 && c.device_uid != device_uid) {
     char buf[160];
     std::snprintf(buf, sizeof buf, "was made on box uid %08x, the connected box is uid %08x", c.device_uid, device_uid);

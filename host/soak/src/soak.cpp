@@ -91,7 +91,7 @@ SoakResult run_app_soak(const SoakConfig& cfg) {
     rig::FaultConfig faults{cfg.drop_probability, cfg.corrupt_probability, cfg.seed};
     sim.set_faults(faults);
     sim.start();
-    const rig::Calibration cal = rig::nominal_calibration(4096, 4096);
+    const rig::Calibration cal = rig::nominal_calibration(rig::device_info(sim_config(cfg.rate_hz, cfg.seed).device));
     rig::Link link(link_config(sim, cfg.rate_hz));
     const double mm_per_count = cal.insertion.scale * cal.insertion.direction;
     // the insertion walk stays within -10 .. +60 mm of the sheath start (the femoral access and
@@ -334,7 +334,7 @@ UnplugResult run_unplug_cycles(const UnplugConfig& cfg) {
     rig::SimRig sim(sim_config(cfg.rate_hz, 7));
     sim.set_motion(nullptr);
     sim.start();
-    rig::RigInput input(link_config(sim, cfg.rate_hz), rig::nominal_calibration(4096, 4096));
+    rig::RigInput input(link_config(sim, cfg.rate_hz), rig::nominal_until_connected());
     input.start();
     std::mt19937_64 rng(11);
     std::uniform_int_distribution<std::int64_t> d(-3000, 3000);

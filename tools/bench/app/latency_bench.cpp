@@ -28,7 +28,7 @@ void run(benchmark::State& state, bool paced, int size) {
     cfg.png_every = 0;
     rig::SimRigConfig sc;
     rig::SimRig sim(sc);
-    const auto cal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+    const auto cal = rig::nominal_calibration(rig::device_info(sc.device));
     // up the descending aorta at 24 mm/s under fluoro, 4 s
     auto motion = std::make_shared<rig::ScriptMotion>(rig::parse_motion_script("4.0 24 0 f\n"), cal.insertion.scale,
                                                       cal.twist.scale);
