@@ -4,11 +4,11 @@
 #include "cathlab/rig/calibration.hpp"
 
 #include "cathlab/rig/box.hpp"
+#include "rig_test_util.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <numbers>
 #include <random>
 
@@ -168,14 +168,8 @@ TEST(CalibrationNominal, FollowsTheGeometry) {
 }
 
 wire::DeviceInfo qemu_like_info() {
-  wire::DeviceInfo info = cathlab_rig_DeviceInfo_init_zero;
-  std::snprintf(info.board_id, sizeof info.board_id, "qemu-netduino2");
-  info.device_uid = 0x0badf00d;
-  info.insertion_counts_per_rev = 2000;
-  info.twist_counts_per_rev = 4096;
-  info.insertion_wheel_diameter_um = 20000;
-  info.twist_sleeve_teeth = 40;
-  info.twist_encoder_teeth = 20;
+  wire::DeviceInfo info = test::qemu_like_info();
+  info.twist_encoder_teeth = 20;  // geared: one encoder rev is half a hub turn
   return info;
 }
 

@@ -80,12 +80,9 @@ TEST(IndexChecker, APassSeesOnePulsePerRevolution) {
 TEST(IndexChecker, TheSimulatedBoxsPulsesAreOncePerRevolutionOnTheGrid) {
   SimRigConfig sc;
   sc.device.twist_counts_per_rev = 1000;
-  SimRig sim(sc);
-  sim.start();
-  LinkConfig lc;
-  lc.open = test::sim_opener(sim);
-  Link link(lc);
-  link.start();
+  test::SimLink rig(sc);
+  SimRig& sim = rig.sim;
+  Link& link = rig.link;
   IndexChecker c({4096, 1000, 2});
   RigSample s;
   std::int64_t twist0 = 0;
@@ -103,8 +100,6 @@ TEST(IndexChecker, TheSimulatedBoxsPulsesAreOncePerRevolutionOnTheGrid) {
     while (link.pop(s)) c.apply(s);
     return count_delta(Counts(static_cast<std::int32_t>(twist0)), s.twist) == 7300;
   }));
-  link.stop();
-  sim.stop();
   EXPECT_EQ(c.twist().pulses, 7u);  // from 0: crosses 1000, ..., 7000
   EXPECT_EQ(c.twist().last_latched, 7000);
   EXPECT_EQ(c.twist().violations, 0u);

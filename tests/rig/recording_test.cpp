@@ -3,13 +3,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <fstream>
 #include <iterator>
 #include <numbers>
 #include <random>
 
 #include "cathlab/rig/box.hpp"
+#include "rig_test_util.hpp"
 
 namespace cathlab::rig {
 namespace {
@@ -111,17 +111,7 @@ const char* kV2Head =
     "# host_ns seq t_us insertion_counts twist_counts inputs status sample_period_us epoch lost_before\n";
 
 TEST(Recording, CarriesTheDeviceSoReplayUsesItsScale) {
-  wire::DeviceInfo info = cathlab_rig_DeviceInfo_init_zero;
-  std::snprintf(info.board_id, sizeof info.board_id, "qemu-netduino2");
-  std::snprintf(info.firmware_version, sizeof info.firmware_version, "0.1.0");
-  info.protocol_version = 1;
-  info.device_uid = 0x0badf00d;
-  info.insertion_counts_per_rev = 2000;
-  info.twist_counts_per_rev = 4096;
-  info.insertion_wheel_diameter_um = 20000;
-  info.twist_sleeve_teeth = 40;
-  info.twist_encoder_teeth = 40;
-  info.sample_rate_hz = 1000;
+  const wire::DeviceInfo info = test::qemu_like_info();
   char dir[] = "/tmp/cathlab-rec-XXXXXX";
   ASSERT_NE(::mkdtemp(dir), nullptr);
   const std::string path = std::string(dir) + "/r.txt";

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <chrono>
+#include <cstdio>
 #include <functional>
 #include <map>
 #include <memory>
@@ -30,6 +31,37 @@ inline PortOpener sim_opener(const SimRig& sim) {
     if (p.empty()) throw PortError("simulated rig unplugged");
     return std::make_unique<PosixPort>(p);
   };
+}
+
+// a started simulated rig and a started link to it (stopped in reverse order)
+struct SimLink {
+  explicit SimLink(SimRigConfig sc = {}, LinkConfig lc = {})
+      : sim(std::move(sc)), link((lc.open = sim_opener(sim), std::move(lc))) {
+    sim.start();
+    link.start();
+  }
+  ~SimLink() {
+    link.stop();
+    sim.stop();
+  }
+  SimRig sim;
+  Link link;
+};
+
+// the DeviceInfo of a box like the qemu target: 2000 counts/rev on a 20 mm wheel, 40:40 pulleys
+inline wire::DeviceInfo qemu_like_info() {
+  wire::DeviceInfo info = cathlab_rig_DeviceInfo_init_zero;
+  std::snprintf(info.board_id, sizeof info.board_id, "qemu-netduino2");
+  std::snprintf(info.firmware_version, sizeof info.firmware_version, "0.1.0");
+  info.protocol_version = 1;
+  info.device_uid = 0x0badf00d;
+  info.insertion_counts_per_rev = 2000;
+  info.twist_counts_per_rev = 4096;
+  info.insertion_wheel_diameter_um = 20000;
+  info.twist_sleeve_teeth = 40;
+  info.twist_encoder_teeth = 40;
+  info.sample_rate_hz = 1000;
+  return info;
 }
 
 // ground truth of every frame the simulated rig produced, by seq
