@@ -33,7 +33,7 @@ const char* kUsage =
     "usage: cathlab run [--scene FILE|builtin:NAME] [--catheter NAME[,NAME...]] [--port P | --simulated]\n"
     "                   [--script MOVES] [--calibration FILE] [--headless] [--frames N] [--out DIR]\n"
     "                   [--size PX] [--fps HZ] [--every K] [--keep-every-png] [--fluoro] [--instructor]\n"
-    "                   [--friction MU] [--baud B] [--replay LOG]\n"
+    "                   [--friction MU] [--baud B] [--force-calibration] [--replay LOG]\n"
     "  --scene        vessel scene (default builtin:aortic_arch_I, right femoral access)\n"
     "  --catheter     catheter(s) by library name or file, the first loaded; N cycles\n"
     "                 (default berenstein,cobra_c2,vertebral,straight; data/catheters/)\n"
@@ -51,6 +51,8 @@ const char* kUsage =
     "  --instructor   second panel: 3D view of vessels and catheter (window and PNGs twice as wide)\n"
     "  --friction MU  catheter-wall Coulomb friction (default 0: frictionless, as the paper;\n"
     "                 docs/nav.md \"Friction\"); the session log keeps it for --replay\n"
+    "  --force-calibration  use a --calibration file calibrate flagged bad or made on another box\n"
+    "                 (refused by default; the run says which and why)\n"
     "  --replay LOG   replay a session log (no rig, no clock): same trajectory bit for bit; the scene,\n"
     "                 catheters, image and friction come from the log (--scene etc. are refused)\n"
     "keys (window): F/Space fluoro, C contrast, R roadmap, arrows C-arm, =/- zoom, PgUp/PgDn table,\n"
@@ -148,6 +150,7 @@ void print_result(const session::SessionResult& r, const session::SessionConfig&
     std::printf("  rig->pixels     p50 %.1f ms  p99 %.1f ms  (%lld samples)\n", m.latency_ms.p50, m.latency_ms.p99,
                 static_cast<long long>(m.latency_ms.n));
   if (m.have_link) std::printf("  rig status      %s\n", rig::describe_status(m.rig_status_seen).c_str());
+  if (!m.calibration_problem.empty()) std::printf("  calibration     %s\n", m.calibration_problem.c_str());
   if (m.have_link)
     std::printf("  link            %llu frames, %llu lost, %llu errors, %llu connects, %.0f frames/s\n",
                 static_cast<unsigned long long>(m.link.frames), static_cast<unsigned long long>(m.link.lost),
@@ -166,6 +169,7 @@ int run_main(int argc, char** argv) {
   bool headless = std::getenv("DISPLAY") == nullptr && std::getenv("WAYLAND_DISPLAY") == nullptr;
   bool simulated = false, frames_given = false;
   int baud = rig::kDefaultBaud;
+  bool force_calibration = false;
   std::vector<std::string> live_only;  // options a replay cannot honour (it takes them from the log)
   cfg.out_dir = "";
   std::string out_dir = "out/run";
@@ -202,6 +206,7 @@ int run_main(int argc, char** argv) {
       else if (a == "--simulated") simulated = true;
       else if (a == "--script") script_path = value("a script file");
       else if (a == "--calibration") cal_path = value("a calibration file");
+      else if (a == "--force-calibration") force_calibration = true;
       else if (a == "--headless") headless = true;
       else if (a == "--frames") { cfg.frames = static_cast<std::int64_t>(whole("a count", 0, 1e12)); frames_given = true; }
       else if (a == "--out") out_dir = value("a directory");
@@ -250,7 +255,15 @@ int run_main(int argc, char** argv) {
     if (headless) cfg.out_dir = out_dir;
     // the rig: a real port, or the built-in simulated rig on a pty
     std::unique_ptr<rig::SimRig> sim;
-    rig::Calibration cal = cal_path.empty() ? rig::nominal_calibration(4096, 4096) : rig::load_calibration(cal_path);
+    // without a file: the connected box's nominal scales (from its DeviceInfo, taken by the
+    // tracker at connect); a file calibrate flagged bad is refused here, one made on another box
+    // is not used by the tracker (it falls back to the box's nominal scales and says why)
+    rig::Calibration cal = cal_path.empty() ? rig::nominal_until_connected() : rig::load_calibration(cal_path);
+    cal.force = force_calibration;
+    if (const std::string why = rig::calibration_problem(cal, 0); !why.empty()) {
+      if (!force_calibration) throw std::runtime_error(why);
+      std::printf("run: warning: %s (used: --force-calibration)\n", why.c_str());
+    }
     rig::PortSpec spec;
     if (port.empty()) {
       rig::SimRigConfig sc;
@@ -258,7 +271,7 @@ int run_main(int argc, char** argv) {
       // this one, but a fault injected in-process would)
       sc.symlink = "/tmp/cathlab-run-rig-" + std::to_string(::getpid());
       sim = std::make_unique<rig::SimRig>(sc);
-      const rig::Calibration nominal = rig::nominal_calibration(sc.device.insertion_counts_per_rev, sc.device.twist_counts_per_rev);
+      const rig::Calibration nominal = rig::nominal_calibration(rig::device_info(sc.device));
       const auto segments = script_path.empty() ? rig::parse_motion_script(session::demo_script(), "builtin demo script")
                                                 : rig::load_motion_script(script_path);
       auto motion = std::make_shared<rig::ScriptMotion>(segments, nominal.insertion.scale, nominal.twist.scale);
@@ -270,6 +283,7 @@ int run_main(int argc, char** argv) {
       cfg.simulated_rig = true;
       std::printf("run: simulated rig on %s, %s, %.1f s\n", spec.path.c_str(),
                   script_path.empty() ? "built-in demo script" : script_path.c_str(), motion->duration_s());
+      if (cal_path.empty()) std::printf("run: calibration: %s\n", rig::describe_calibration(nominal).c_str());
     } else {
       spec.path = port;
       spec.baud = baud;
@@ -291,6 +305,12 @@ int run_main(int argc, char** argv) {
       std::printf("run: rig status %s\n", rig::describe_status(rs.status).c_str());
       std::fflush(stdout);
     };
+    cfg.on_calibration_problem = [](const std::string& why) {
+      std::printf("run: calibration: %s\n", why.empty() ? "the file is in use" : why.c_str());
+      std::fflush(stdout);
+    };
+    if (!cal_path.empty()) std::printf("run: calibration: %s\n", rig::describe_calibration(cal).c_str());
+    else if (!sim) std::printf("run: calibration: nominal from the DeviceInfo of the box that connects\n");
     rig::LinkConfig lc;
     lc.open = rig::port_opener(spec);
     rig::Link link(lc);

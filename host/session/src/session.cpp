@@ -477,6 +477,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   Tally tally;  // physics-owned until the join
   std::int64_t rig_samples = 0;  // rig-thread-owned until the join
   std::uint32_t rig_status_seen = 0;
+  std::string calibration_problem;  // rig-thread-owned until the join
 
   // the rig thread: the link's one consumer. Draining is cheap, so it never lags the link by
   // more than its 1 ms nap, whatever the solver does.
@@ -490,6 +491,10 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
       while (link.pop(s)) {
         tracker.apply(s);
         rig_status_seen |= s.status;
+        if (tracker.problem() != calibration_problem) {
+          calibration_problem = tracker.problem();
+          if (cfg.on_calibration_problem) cfg.on_calibration_problem(calibration_problem);
+        }
         in.arrival_ns = s.arrival_ns;
         in.seq = s.seq;
         ++n;
@@ -656,6 +661,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
   viewer.flush();
   tally.rig_samples = rig_samples;
   res.metrics.rig_status_seen = rig_status_seen;
+  res.metrics.calibration_problem = calibration_problem;
   res.metrics.have_link = true;
   res.metrics.link = link.stats();
   if (journal.is_open()) journal_steps();  // the steps after the last frame
@@ -764,6 +770,7 @@ std::string summary_json(const SessionConfig& cfg, const Metrics& m, bool replay
                  {"frames_per_s", l.frames_per_s}, {"rtt_us", l.rtt_us}, {"consumer_latency_us", l.consumer_latency_us},
                  {"port", l.port_name}};
     j["rig_status"] = {{"bits", m.rig_status_seen}, {"words", rig::describe_status(m.rig_status_seen)}};
+    if (!m.calibration_problem.empty()) j["calibration_problem"] = m.calibration_problem;
   }
   return j.dump(2);
 }

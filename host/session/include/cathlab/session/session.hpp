@@ -79,6 +79,9 @@ struct SessionConfig {
   std::function<void(const StepRecord&)> before_step;
   std::function<void(const FrameRecord&)> after_frame;
   std::function<void(const rig::RigState&)> on_rig;
+  // on the rig thread whenever the tracker's calibration problem changes (a file made on
+  // another box set aside for the box's nominal scales, or used because forced; "" = none)
+  std::function<void(const std::string&)> on_calibration_problem;
 };
 // throws std::invalid_argument naming the field
 void validate(const SessionConfig& c);
@@ -125,6 +128,7 @@ struct Metrics {
   std::int64_t pedal_frames_max = 0;    // most frames that began after such a sample without it
   std::int64_t rig_samples = 0;         // rig samples the rig thread applied
   std::uint32_t rig_status_seen = 0;    // every sticky device status bit any sample carried (StatusBit)
+  std::string calibration_problem;      // the tracker's last calibration problem ("" = none)
   bool have_link = false;
   rig::LinkStats link;
 };
