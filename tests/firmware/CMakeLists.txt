@@ -11,6 +11,12 @@ cathlab_warnings(firmware_tests)
 # cathlab_fw_sim and fake_board.cpp both implement board.h
 cathlab_test(firmware_sim_tests sim_board_test.cpp LIBS cathlab_fw_sim LABELS firmware)
 
+# the host's default port settings against the F411 board's USART1 configuration: the board's
+# usart_config.h with the host's generated copy of the same pin map (cathlab_rig's cathlab_box/)
+cathlab_test(firmware_box_uart_tests box_uart_test.cpp LIBS cathlab_rig LABELS firmware)
+target_include_directories(firmware_box_uart_tests PRIVATE ${PROJECT_SOURCE_DIR}/firmware/boards/cathlab_f411)
+cathlab_warnings(firmware_box_uart_tests)
+
 # end-to-end bench test: the qemu image through a pty (needs the cross-built image and qemu)
 find_program(CATHLAB_QEMU_SYSTEM_ARM qemu-system-arm)
 if(TARGET cathlab_firmware AND CATHLAB_QEMU_SYSTEM_ARM)

@@ -456,7 +456,7 @@ TEST_F(AppTest, WatchdogResetIsReportedUntilCleared) {
 }
 
 TEST_F(AppTest, BenchBoardFollowsTheInjectedTrajectoryExactly) {
-  fake::board().info = {"bench", 32, {1000, 0}, true};  // the bench source brings its own 16 bits
+  fake::board().info = {"bench", 32, {1000, 0}, true, 0, 0, 0};  // the bench source brings its own 16 bits
   boot();
   // queued before the stream starts: motion begins with the first streamed tick
   const std::int32_t seg_ins[] = {90000, -200000, 12345, 0};

@@ -19,6 +19,7 @@
 #include "cortex_m.h"
 #include "pinmap.h"
 #include "stm32f411.h"
+#include "usart_config.h"
 #include "vectors.h"
 
 namespace {
@@ -27,6 +28,9 @@ using namespace f411;
 using pinmap::Pin;
 
 constexpr std::uint8_t kPrioTick = 0x00, kPrioIndex = 0x00, kPrioUart = 0x20, kPrioDma = 0x30;
+
+constexpr UsartConfig kUsart = usart_8n1(pinmap::kApb2Hz, pinmap::kBaud);
+static_assert(kUsart.brr >= 16u, "USART1: DIV_Mantissa must be at least 1 (RM0383 §19.6.3)");
 
 // ---- gpio ----
 std::uint32_t port_base(const Pin& p) { return GPIOA + GPIO_STRIDE * p.port; }
@@ -212,10 +216,11 @@ void board_init() {
   reg(TIM4 + TIM_EGR) = 1u;
   reg(TIM4 + TIM_CR1) = 1u;
 
-  // USART1 at kBaud, oversampling 16: BRR = f_apb2 / baud (RM0383 §19.3.4; 96 MHz / 3 Mbaud = 32 exact)
-  reg(USART_BRR) = pinmap::kApb2Hz / pinmap::kBaud;
-  reg(USART_CR3) = 1u << 7;  // DMAT
-  reg(USART_CR1) = (1u << 13) | (1u << 5) | (1u << 3) | (1u << 2);
+  // USART1 at kBaud 8N1 (usart_config.h; 96 MHz / 3 Mbaud: BRR = 32, exact); UE last
+  reg(USART_BRR) = kUsart.brr;
+  reg(USART_CR2) = kUsart.cr2;
+  reg(USART_CR3) = kUsart.cr3;
+  reg(USART_CR1) = kUsart.cr1;
   reg(DMA_S7 + DMA_SxPAR) = USART_DR;
   cm::nvic_enable(IRQ_USART1, kPrioUart);
   cm::nvic_enable(IRQ_DMA2_STREAM7, kPrioDma);

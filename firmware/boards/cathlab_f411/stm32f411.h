@@ -55,6 +55,7 @@ constexpr std::uint32_t USART_SR = USART1 + 0x00;   // FE bit1, NF bit2, ORE bit
 constexpr std::uint32_t USART_DR = USART1 + 0x04;
 constexpr std::uint32_t USART_BRR = USART1 + 0x08;  // mantissa 15:4, fraction 3:0 (oversampling 16)
 constexpr std::uint32_t USART_CR1 = USART1 + 0x0C;  // RE bit2, TE bit3, RXNEIE bit5, UE bit13
+constexpr std::uint32_t USART_CR2 = USART1 + 0x10;  // STOP bits 13:12
 constexpr std::uint32_t USART_CR3 = USART1 + 0x14;  // EIE bit0, DMAT bit7
 
 // DMA2 — RM0383 §9.5; USART1_TX is stream 7 channel 4 (§9.3.3 Table 28)
