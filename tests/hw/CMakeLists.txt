@@ -1,5 +1,6 @@
-# hardware checks (label hw): ERC, the exported netlist against the firmware's pin map, the
-# checker's own fault detection, and the committed schematic against its generator.
+# hardware checks (label hw): ERC, the exported netlist and the dev-board wiring table against the
+# firmware's pin map, the checker's own fault detection, and the committed generated files
+# (schematic, wiring table) against their generators.
 # The netlist comes from the hw_schematics target (hw-schematics/CMakeLists.txt).
 find_program(KICAD_CLI kicad-cli)
 find_package(Python3 COMPONENTS Interpreter)
@@ -19,16 +20,22 @@ add_test(NAME hw_erc
 add_test(NAME hw_netlist_vs_pinmap
          COMMAND ${Python3_EXECUTABLE} ${HW_CHECK} --netlist ${HW_OUT}/cathlab-controller.xml
                  --pinmap ${CATHLAB_HW_PINMAP} --skip-missing-pinmap)
+# the dev-board build's wiring table, by the same checker and wiring rules as the netlist
+set(HW_WIRING --wiring ${PROJECT_SOURCE_DIR}/hw-schematics/docs/devboard-wiring.md
+              --devboard ${PROJECT_SOURCE_DIR}/hw-schematics/devboard.json)
+add_test(NAME hw_devboard_wiring_vs_pinmap
+         COMMAND ${Python3_EXECUTABLE} ${HW_CHECK} ${HW_WIRING} --pinmap ${CATHLAB_HW_PINMAP} --skip-missing-pinmap)
 add_test(NAME hw_checker_catches_faults
-         COMMAND ${Python3_EXECUTABLE} ${HW_CHECK} --netlist ${HW_OUT}/cathlab-controller.xml
+         COMMAND ${Python3_EXECUTABLE} ${HW_CHECK} --netlist ${HW_OUT}/cathlab-controller.xml ${HW_WIRING}
                  --pinmap ${CATHLAB_HW_PINMAP} --self-test --skip-missing-pinmap)
 add_test(NAME hw_schematic_generated
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_generated.py
                  ${PROJECT_SOURCE_DIR}/hw-schematics ${HW_OUT}/regen)
-set_tests_properties(hw_erc hw_netlist_vs_pinmap hw_checker_catches_faults hw_schematic_generated
-                     PROPERTIES LABELS hw TIMEOUT 60)
+set_tests_properties(hw_erc hw_netlist_vs_pinmap hw_devboard_wiring_vs_pinmap hw_checker_catches_faults
+                     hw_schematic_generated PROPERTIES LABELS hw TIMEOUT 60)
 # until the firmware's board folder is in the tree the pin map checks report "skipped"
-set_tests_properties(hw_netlist_vs_pinmap hw_checker_catches_faults PROPERTIES SKIP_RETURN_CODE 77)
+set_tests_properties(hw_netlist_vs_pinmap hw_devboard_wiring_vs_pinmap hw_checker_catches_faults
+                     PROPERTIES SKIP_RETURN_CODE 77)
 if(NOT EXISTS ${CATHLAB_HW_PINMAP})
   message(WARNING "tests/hw: no firmware pin map at ${CATHLAB_HW_PINMAP}; the netlist check will be skipped")
 endif()

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
-"""check_generated — the committed schematic and symbol library are what gen_schematic.py writes.
+"""check_generated — the committed generated files are what their generators write.
 
 usage: check_generated.py HW_SCHEMATICS_DIR OUT_DIR
-The schematic is generated text; editing it by hand (or in KiCad) without moving the change into
-the generator would silently fork the two. Exit 1 names the stale file and the first differing line.
+The schematic and symbol library (tools/gen_schematic.py) and the dev-board wiring table
+(tools/gen_devboard_wiring.py, from the firmware's pin map) are generated text; editing them by
+hand without moving the change into the generator (or changing the pin map without regenerating)
+would silently fork the two. Exit 1 names the stale file and the first differing line.
 """
 import os
 import subprocess
@@ -15,10 +17,10 @@ def main(argv):
         print(__doc__)
         return 2
     src, out = argv[1], argv[2]
-    gen = os.path.join(src, "tools", "gen_schematic.py")
-    subprocess.run([sys.executable, gen, out], check=True)
+    for gen in ("gen_schematic.py", "gen_devboard_wiring.py"):
+        subprocess.run([sys.executable, os.path.join(src, "tools", gen), out], check=True)
     bad = 0
-    for name in ("cathlab-controller.kicad_sch", "cathlab.kicad_sym"):
+    for name in ("cathlab-controller.kicad_sch", "cathlab.kicad_sym", os.path.join("docs", "devboard-wiring.md")):
         with open(os.path.join(src, name), encoding="utf-8") as fh:
             committed = fh.read().splitlines()
         with open(os.path.join(out, name), encoding="utf-8") as fh:
@@ -34,7 +36,7 @@ def main(argv):
         else:
             print(f"STALE: {name}: {len(committed)} committed lines, generator writes {len(fresh)}")
     if bad:
-        print("run hw-schematics/tools/gen_schematic.py and commit the result")
+        print("run the generators in hw-schematics/tools/ and commit the result")
     return 1 if bad else 0
 
 

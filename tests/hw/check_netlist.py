@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """check_netlist — the controller board's exported netlist against the firmware's pin map.
 
-usage: check_netlist.py --netlist BOARD.xml --pinmap firmware/boards/<board>/pinmap.json [--self-test]
+usage: check_netlist.py --pinmap firmware/boards/<board>/pinmap.json [--netlist BOARD.xml]
+                        [--wiring devboard-wiring.md --devboard devboard.json] [--self-test]
 
 The netlist is KiCad's XML export (kicad-cli sch export netlist --format kicadxml), made by the
 build from hw-schematics/cathlab-controller.kicad_sch. The pin map is the firmware's one file
@@ -25,6 +26,14 @@ What is checked
  * every MCU GPIO that the schematic wires to something is in the pin map;
  * the UART baud rate is within the bridge's limit;
  * every part has a manufacturer, a part number and a footprint (the BOM is orderable).
+
+--wiring TABLE.md --devboard devboard.json checks the dev-board build's wiring table
+(hw-schematics/docs/devboard-wiring.md, generated) against the same pin map with the same wiring
+rules: every pin map signal has one row, on its pin, at the BlackPill header pin of that MCU pin,
+wired to what the rule for its function says (encoder A/B/Z to that encoder's A/B/Z, UART TX to
+the bridge's RXD and RX to its TXD, pedals to their SIG, ...), and on no pin the module itself
+uses for something else (USB, BOOT1, the KEY button unless the table says so). The netlist is
+then optional.
 
 --self-test breaks the pin map and the netlist in known ways (swapped UART, encoder on a
 non-timer pin, wrong channel, unwired pin, shorted lines, missing buffer, ...) and requires that
@@ -261,6 +270,16 @@ def validate_pinmap(pm, path="pinmap"):
 
 # ---- the checks -------------------------------------------------------------------------------
 
+def axis_prefix(pm: dict, axis: str):
+    """the ENC_<prefix>_A/B/Z signal prefix of an encoder axis (INS for insertion), or None"""
+    prefix = None
+    for p in pm["pins"]:
+        m = re.fullmatch(r"ENC_([A-Z]+)_([ABZ])", p["signal"])
+        if m and axis.upper().startswith(m.group(1)):
+            prefix = m.group(1)
+    return prefix
+
+
 def check(nl: Netlist, pm: dict) -> tuple[list[str], list[str]]:
     errors: list[str] = []
     passed: list[str] = []
@@ -326,11 +345,7 @@ def check(nl: Netlist, pm: dict) -> tuple[list[str], list[str]]:
     axes = {}
     for axis, e in pm["encoders"].items():
         tim = e["timer"]
-        prefix = None
-        for p in pm["pins"]:
-            m = re.fullmatch(r"ENC_([A-Z]+)_([ABZ])", p["signal"])
-            if m and axis.upper().startswith(m.group(1)):
-                prefix = m.group(1)
+        prefix = axis_prefix(pm, axis)
         if prefix is None:
             errors.append(f"encoders.{axis}: no ENC_<{axis[:3].upper()}..>_A/B/Z signals in the pin map")
             continue
@@ -550,6 +565,147 @@ def expected_target(nl: Netlist, p: dict, axes: dict, bridge):
     return f"no wiring rule for function {fn} (teach tests/hw/check_netlist.py about it)"
 
 
+# ---- dev-board wiring table -------------------------------------------------------------------
+
+WIRING_COLUMNS = ["signal", "MCU pin", "BlackPill pin", "to", "connect", "input circuit"]
+
+
+def load_wiring(path: str) -> list[dict]:
+    """the rows of the table whose header is WIRING_COLUMNS, as dicts"""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            lines = [ln.strip() for ln in fh]
+    except OSError as e:
+        raise InputError(f"wiring {path}: {e}") from e
+    head = "| " + " | ".join(WIRING_COLUMNS) + " |"
+    if head not in lines:
+        raise InputError(f"wiring {path}: no table with the columns {WIRING_COLUMNS}")
+    rows = []
+    for ln in lines[lines.index(head) + 2:]:
+        if not ln.startswith("|"):
+            break
+        cells = [c.strip() for c in ln.strip("|").split("|")]
+        if len(cells) != len(WIRING_COLUMNS):
+            raise InputError(f"wiring {path}: row '{ln}' has {len(cells)} cells, expected {len(WIRING_COLUMNS)}")
+        rows.append(dict(zip(WIRING_COLUMNS, cells)))
+    return rows
+
+
+def load_devboard(path: str) -> dict:
+    try:
+        with open(path, encoding="utf-8") as fh:
+            board = json.load(fh)
+    except (OSError, json.JSONDecodeError) as e:
+        raise InputError(f"devboard {path}: {e}") from e
+    for key in ("header", "on_board", "wiring"):
+        if not isinstance(board.get(key), dict):
+            raise InputError(f"devboard {path}: missing object '{key}'")
+    return board
+
+
+def check_wiring(rows: list[dict], pm: dict, board: dict) -> tuple[list[str], list[str]]:
+    errors: list[str] = []
+    passed: list[str] = []
+    axes = {axis_prefix(pm, axis): axis for axis in pm["encoders"]}
+    by_sig: dict[str, dict] = {}
+    for r in rows:
+        if r["signal"] in by_sig:
+            errors.append(f"wiring: {r['signal']} has two rows")
+        by_sig[r["signal"]] = r
+    known = {p["signal"] for p in pm["pins"]}
+    for sig in sorted(set(by_sig) - known):
+        errors.append(f"wiring: {sig} is not in the pin map")
+    for p in pm["pins"]:
+        sig, pin = p["signal"], p["pin"]
+        r = by_sig.get(sig)
+        if r is None:
+            errors.append(f"wiring: {sig} ({pin}) missing from the wiring table")
+            continue
+        if r["MCU pin"] != pin:
+            errors.append(f"wiring: {sig} on {r['MCU pin']}, pin map says {pin}")
+        n = board["header"].get(pin)
+        on_board = board["on_board"].get(pin)
+        if n is None and on_board is None:
+            errors.append(f"wiring: {sig}: {pin} is neither on the BlackPill header nor used on the module")
+        want_cell = f"{n} ({pin})" if n is not None else "on board"
+        if r["BlackPill pin"] != want_cell:
+            errors.append(f"wiring: {sig}: BlackPill pin '{r['BlackPill pin']}', {pin} is '{want_cell}'")
+        if on_board is not None and sig not in on_board.get("allowed", []):
+            errors.append(f"wiring: {sig}: {pin} is the module's {on_board['use']}")
+        target = expected_target(None, p, axes, None)
+        if isinstance(target, str):
+            errors.append(f"wiring: {sig}: {target}")
+            continue
+        roles, fn, why = target
+        role, _, got_fn = r["to"].strip("`").partition(":")
+        if role not in roles or (fn is not None and got_fn != fn):
+            errors.append(f"wiring: {sig}: {pin} wired to {r['to']}, should reach {why}")
+            continue
+        passed.append(f"wiring: {sig}: {pin} (BlackPill {want_cell}) -> {why}")
+    return errors, passed
+
+
+def wiring_self_test(rows0: list[dict], pm0: dict, board0: dict) -> int:
+    """broken wiring tables and pin maps that check_wiring must report; returns the misses"""
+    def with_rows(mutate):
+        rows = copy.deepcopy(rows0)
+        mutate(rows)
+        return rows, pm0, board0
+
+    def row(rows, sig):
+        return next(r for r in rows if r["signal"] == sig)
+
+    def swap_to(rows, a, b):
+        ra, rb = row(rows, a), row(rows, b)
+        ra["to"], rb["to"] = rb["to"], ra["to"]
+
+    def moved_pin(pm):
+        set_pin(pm, "PEDAL_FLUORO", pin="PB14", package_pin=27)
+        return rows0, pm, board0
+
+    def usb_pin(pm):
+        set_pin(pm, "PEDAL_FLUORO", pin="PA11", package_pin=32)
+        rows = copy.deepcopy(rows0)
+        r = row(rows, "PEDAL_FLUORO")
+        r["MCU pin"], r["BlackPill pin"] = "PA11", f"{board0['header']['PA11']} (PA11)"
+        return rows, pm, board0
+
+    def added_signal(pm):
+        pm["pins"].append({"signal": "BUZZER", "pin": "PB14", "function": "GPIO"})
+        return rows0, pm, board0
+
+    cases = [
+        ("uart tx/rx not crossed", "UART_TX", lambda: with_rows(lambda rs: swap_to(rs, "UART_TX", "UART_RX"))),
+        ("encoder A and B swapped", "ENC_INS_A", lambda: with_rows(lambda rs: swap_to(rs, "ENC_INS_A", "ENC_INS_B"))),
+        ("encoder on the other axis", "ENC_TW_Z",
+         lambda: with_rows(lambda rs: row(rs, "ENC_TW_Z").__setitem__("to", "encoder.insertion:Z"))),
+        ("a signal missing from the table", "missing",
+         lambda: with_rows(lambda rs: rs.remove(row(rs, "PEDAL_CONTRAST")))),
+        ("a row twice", "two rows", lambda: with_rows(lambda rs: rs.append(dict(row(rs, "LED_STATUS"))))),
+        ("wrong header pin", "BlackPill pin",
+         lambda: with_rows(lambda rs: row(rs, "ENC_INS_B").__setitem__("BlackPill pin", "12 (PB4)"))),
+        ("pin map moved a signal, table stale", "PEDAL_FLUORO", lambda: moved_pin(copy.deepcopy(pm0))),
+        ("signal on the module's USB pin", "USB", lambda: usb_pin(copy.deepcopy(pm0))),
+        ("pin map signal the table lacks", "BUZZER", lambda: added_signal(copy.deepcopy(pm0))),
+    ]
+    errs, _ = check_wiring(rows0, pm0, board0)
+    if errs:
+        print("wiring self-test: the unmodified table already fails:\n  " + "\n  ".join(errs))
+        return len(cases)
+    missed = 0
+    for name, expect, run in cases:
+        rows, pm, board = run()
+        errors, _ = check_wiring(rows, pm, board)
+        caught = [e for e in errors if expect in e]
+        if caught:
+            print(f"caught   {name}: {caught[0]}")
+        else:
+            missed += 1
+            print(f"MISSED   {name}: expected an error containing '{expect}', got {errors or 'none'}")
+    print(f"wiring self-test: {len(cases) - missed}/{len(cases)} faults caught")
+    return missed
+
+
 # ---- self-test: broken inputs must be caught --------------------------------------------------
 
 def set_pin(pm, sig, **kw):
@@ -716,29 +872,49 @@ def self_test(nl0: Netlist, pm0: dict) -> int:
 
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--netlist", required=True)
+    ap.add_argument("--netlist", help="KiCad XML netlist of the PCB")
     ap.add_argument("--pinmap", required=True)
+    ap.add_argument("--wiring", help="dev-board wiring table (hw-schematics/docs/devboard-wiring.md)")
+    ap.add_argument("--devboard", help="dev-board description (hw-schematics/devboard.json), with --wiring")
     ap.add_argument("--self-test", action="store_true")
     ap.add_argument("--skip-missing-pinmap", action="store_true",
                     help="exit 77 (ctest: skipped) when the pin map file does not exist yet")
     a = ap.parse_args(argv)
+    if not a.netlist and not a.wiring:
+        ap.error("give --netlist, --wiring, or both")
+    if bool(a.wiring) != bool(a.devboard):
+        ap.error("--wiring and --devboard go together")
     if a.skip_missing_pinmap and not os.path.exists(a.pinmap):
         print(f"skipped: no pin map at {a.pinmap} (the firmware's board folder is not in this tree)")
         return 77
     try:
-        nl = Netlist.load(a.netlist)
+        nl = Netlist.load(a.netlist) if a.netlist else None
         pm = load_pinmap(a.pinmap)
+        rows = load_wiring(a.wiring) if a.wiring else None
+        board = load_devboard(a.devboard) if a.devboard else None
     except InputError as e:
         print(f"error: {e}")
         return 2
     if a.self_test:
-        return self_test(nl, pm)
-    errors, passed = check(nl, pm)
+        rc = self_test(nl, pm) if nl is not None else 0
+        if rows is not None and wiring_self_test(rows, pm, board) != 0:
+            rc = 1
+        return rc
+    errors, passed = [], []
+    if nl is not None:
+        e, ok = check(nl, pm)
+        errors += e
+        passed += ok
+    if rows is not None:
+        e, ok = check_wiring(rows, pm, board)
+        errors += e
+        passed += ok
     for msg in passed:
         print(f"ok    {msg}")
     for msg in errors:
         print(f"FAIL  {msg}")
-    print(f"{pm.get('board', '?')} vs {a.netlist}: {len(errors)} fault(s)")
+    checked = " and ".join(x for x in (a.netlist, a.wiring) if x)
+    print(f"{pm.get('board', '?')} vs {checked}: {len(errors)} fault(s)")
     return 1 if errors else 0
 
 
