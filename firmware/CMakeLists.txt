@@ -17,6 +17,8 @@ target_compile_options(cathlab_fw_logic PRIVATE -fno-exceptions -fno-rtti)
 cathlab_warnings(cathlab_fw_logic)
 # the App on a simulated board, for the host's simulated rig
 add_subdirectory(boards/host_sim)
+# the bench box (qemu + the netduino2 image) as a host process: cathlab rig emulate, the bench test
+add_subdirectory(boards/qemu_netduino2/host)
 
 if(NOT CATHLAB_FIRMWARE)
   return()

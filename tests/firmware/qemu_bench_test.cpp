@@ -1,8 +1,11 @@
-// qemu_bench_test — end to end on the bench target: boot the netduino2 image in qemu, talk to it
-// through the pty of its USART with the host's real serial code — cathlab_rig's PosixPort under
-// rig::Link (handshake, deframing/decoding, seq tracking, stall and reconnect logic), the path
-// the app uses with the box — drive a motion trajectory with bench_motion, and check every frame
-// that comes back:
+// qemu_bench_test — end to end on the bench target: boot the netduino2 image in qemu (the same
+// launcher as `cathlab rig emulate`, cathlab_fw/qemu_bench.hpp), talk to it through the pty of
+// its USART with the host's real serial code — cathlab_rig's PosixPort under rig::Link
+// (handshake, deframing/decoding, seq tracking, stall and reconnect logic), the path the app
+// uses with the box — drive a motion trajectory with bench_motion, and check every frame that
+// comes back:
+//   - the DeviceInfo the host got is the bench board's (bench_info.h): encoder counts per rev,
+//     wheel diameter and pulley teeth, which are also the box's mechanics (mechanics.json),
 //   - seq has no gap from the first frame to the last,
 //   - counts (both axes) equal the injected trajectory exactly, through many 16-bit wraps both ways,
 //   - index pulses and latched index counts match the trajectory's crossings of counts_per_rev,
@@ -11,8 +14,10 @@
 //     rate changes 1 kHz -> 4 kHz -> 100 Hz,
 //   - garbage and truncated commands mid-stream are flagged, and the stream goes on.
 // qemu runs with -icount (virtual time from the instruction count: deterministic, no dropped
-// ticks) and sleep=off (idle time is skipped, so the stream runs as fast as qemu + pty allow);
-// faults end qemu through semihosting. Prints the sustained frame rate at 4 kHz.
+// ticks) and sleep=off, so the stream runs as fast as qemu + pty allow on this machine. Pass
+// and fail depend on emulated time and on content only: the wall clock serves as a hang guard
+// (no frame for kHangGuard) and for the throughput figures, which are printed and recorded
+// (frames_per_s_1khz / frames_per_s_4khz), never asserted.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -25,99 +30,33 @@
 #include <thread>
 #include <vector>
 
-#include <fcntl.h>
-#include <poll.h>
-#include <spawn.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
+#include "bench_info.h"
+#include "cathlab/rig/box.hpp"
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/port.hpp"
 #include "cathlab/wire/codec.hpp"
+#include "cathlab/wire/protocol_version.hpp"
 #include "cathlab/wire/sequence.hpp"
-
-extern char** environ;
+#include "cathlab_fw/qemu_bench.hpp"
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
 
-// ---- qemu process: spawn, find the pty it made, stop ----
-class Qemu {
- public:
-  ~Qemu() { stop(); }
-  bool start(const std::string& image, std::string& pty, std::string& err) {
-    int out[2];
-    if (pipe(out) != 0) return err = "pipe failed", false;
-    posix_spawn_file_actions_t fa;
-    posix_spawn_file_actions_init(&fa);
-    posix_spawn_file_actions_adddup2(&fa, out[1], 1);
-    posix_spawn_file_actions_adddup2(&fa, out[1], 2);
-    posix_spawn_file_actions_addclose(&fa, out[0]);
-    std::vector<std::string> args = {QEMU_SYSTEM_ARM, "-M", "netduino2", "-nographic", "-monitor", "none",
-                                     "-chardev", "pty,id=rig", "-serial", "chardev:rig",
-                                     "-icount", "shift=3,sleep=off",
-                                     "-semihosting-config", "enable=on,target=native",
-                                     "-no-reboot", "-kernel", image};
-    std::vector<char*> argv;
-    for (auto& a : args) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    const int rc = posix_spawn(&pid_, QEMU_SYSTEM_ARM, &fa, nullptr, argv.data(), environ);
-    posix_spawn_file_actions_destroy(&fa);
-    close(out[1]);
-    if (rc != 0) {
-      close(out[0]);
-      return err = "posix_spawn qemu failed", false;
-    }
-    out_ = out[0];
-    // "char device redirected to /dev/pts/N (label rig)"
-    std::string text;
-    const auto deadline = Clock::now() + std::chrono::seconds(10);
-    while (Clock::now() < deadline) {
-      pollfd p{out_, POLLIN, 0};
-      if (poll(&p, 1, 100) <= 0) continue;
-      char buf[256];
-      const ssize_t n = read(out_, buf, sizeof buf);
-      if (n <= 0) break;
-      text.append(buf, static_cast<std::size_t>(n));
-      const auto at = text.find("redirected to ");
-      if (at != std::string::npos) {
-        const auto end = text.find(' ', at + 14);
-        if (end != std::string::npos) {
-          pty = text.substr(at + 14, end - at - 14);
-          fcntl(out_, F_SETFL, O_NONBLOCK);
-          return true;
-        }
-      }
-    }
-    err = "qemu did not report its pty; output: " + text;
-    return false;
-  }
-  // exit status if qemu has ended (-1 while running)
-  int exited() {
-    if (pid_ <= 0) return status_;
-    int st = 0;
-    if (waitpid(pid_, &st, WNOHANG) == pid_) {
-      pid_ = -1;
-      status_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-    }
-    return pid_ > 0 ? -1 : status_;
-  }
-  void stop() {
-    if (pid_ > 0) {
-      kill(pid_, SIGTERM);
-      int st = 0;
-      waitpid(pid_, &st, 0);
-      pid_ = -1;
-    }
-    if (out_ >= 0) close(out_);
-    out_ = -1;
-  }
+// hang guard only: a healthy run on a loaded 2-core machine produces frames every few ms
+constexpr auto kHangGuard = std::chrono::seconds(60);
 
- private:
-  pid_t pid_{-1};
-  int out_{-1};
-  int status_{-1};
+// frames of one sample period and the wall-clock span they arrived in
+struct Throughput {
+  std::size_t frames{0};
+  Clock::time_point first{}, last{};
+  void add(Clock::time_point t) {
+    if (frames++ == 0) first = t;
+    last = t;
+  }
+  double per_s() const {
+    return frames > 1 ? static_cast<double>(frames - 1) / std::chrono::duration<double>(last - first).count() : 0.0;
+  }
 };
 
 // ---- host side of the protocol ----
@@ -191,9 +130,13 @@ Expected expand(const std::vector<Segment>& segs, const std::uint32_t cpr[2]) {
 
 TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   const auto t_begin = Clock::now();
-  Qemu qemu;
-  std::string pty, err;
-  ASSERT_TRUE(qemu.start(CATHLAB_QEMU_IMAGE, pty, err)) << err;
+  cathlab::fw::QemuBench qemu;
+  cathlab::fw::QemuBenchConfig qc;
+  qc.qemu = QEMU_SYSTEM_ARM;
+  qc.image = CATHLAB_QEMU_IMAGE;
+  std::string err;
+  ASSERT_TRUE(qemu.start(qc, err)) << err;
+  const std::string pty = qemu.pty_path();
 
   // 1. connect with the rig link: it opens the pty with PosixPort, sends 0x00 + request_info
   // until a DeviceInfo arrives (qemu forwards the pty only once it notices the open), checks the
@@ -205,20 +148,29 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   lc.rate_hz = 0;
   lc.handshake_timeout_ms = 200;
   lc.handshake_attempts = 50;
-  lc.stall_reconnect_ms = 120000;
+  lc.stall_reconnect_ms = 600000;
   lc.queue_capacity = 1u << 16;
   Link link(lc);
   link.start();
-  while (!link.stats().have_info && Clock::now() - t_begin < std::chrono::seconds(10)) {
+  while (!link.stats().have_info && Clock::now() - t_begin < kHangGuard) {
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
     ASSERT_EQ(qemu.exited(), -1) << "qemu ended during connect";
   }
   const cathlab::rig::LinkStats st0 = link.stats();
   ASSERT_TRUE(st0.have_info) << "no DeviceInfo from the bench image: " << st0.last_error;
   const auto info = st0.info;
-  EXPECT_STREQ(info.board_id, "qemu-netduino2");
-  EXPECT_EQ(info.protocol_version, 1u);
+  EXPECT_STREQ(info.board_id, bench_info::kBoardId);
+  EXPECT_EQ(info.protocol_version, cathlab::wire::kProtocolVersion);
   EXPECT_EQ(info.max_rate_hz, 4000u);
+  // the mechanics the host computes its nominal scales from: the bench board's, which are the box's
+  EXPECT_EQ(info.insertion_counts_per_rev, bench_info::kInsertionCountsPerRev);
+  EXPECT_EQ(info.twist_counts_per_rev, bench_info::kTwistCountsPerRev);
+  EXPECT_EQ(info.insertion_wheel_diameter_um, bench_info::kInsertionWheelDiameterUm);
+  EXPECT_EQ(info.twist_sleeve_teeth, bench_info::kTwistSleeveTeeth);
+  EXPECT_EQ(info.twist_encoder_teeth, bench_info::kTwistEncoderTeeth);
+  EXPECT_EQ(info.insertion_wheel_diameter_um, cathlab::rig::box::kInsertionWheelDiameterUm);
+  EXPECT_EQ(info.twist_sleeve_teeth, cathlab::rig::box::kTwistSleeveTeeth);
+  EXPECT_EQ(info.twist_encoder_teeth, cathlab::rig::box::kTwistEncoderTeeth);
   const std::uint32_t cpr[2] = {info.insertion_counts_per_rev, info.twist_counts_per_rev};
   ASSERT_GT(cpr[0], 0u);
   const auto t_connected = Clock::now();
@@ -262,9 +214,8 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   const std::size_t kTo4k = 400, kGarbage = 1500, kClear = 3000, kTo100 = ticks - 200;
   bool sent_4k = false, sent_garbage = false, sent_clear = false, sent_100 = false;
   std::size_t garbage_at = 0, clear_at = 0;  // frame index (of all frames) when sent
-  Clock::time_point t4k_first{}, t4k_last{};
-  std::size_t n4k = 0;
-  const auto deadline = t_connected + std::chrono::seconds(25);
+  Throughput at_1k, at_4k;
+  auto last_frame_at = Clock::now();
   std::mt19937 rng(9);
   std::vector<RigSample> frames;
   std::size_t m0 = 0;  // first frame of the trajectory (0 until found)
@@ -273,7 +224,7 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   // the rate change to 100 Hz lands after however many frames were in flight in the pty, so
   // the stream is read until 30 frames at 100 Hz arrived (past the trajectory the counts hold)
   std::size_t n100 = 0;
-  while ((traj_frames() < ticks || n100 < 30) && Clock::now() < deadline) {
+  while (traj_frames() < ticks || n100 < 30) {
     RigSample smp;
     bool any = false;
     while (link.pop(smp)) {
@@ -283,15 +234,17 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
         have_m0 = true;
         m0 = frames.size() - 1;
       }
-      if (smp.sample_period_us == 250) {
-        if (n4k == 0) t4k_first = Clock::now();
-        t4k_last = Clock::now();
-        ++n4k;
-      }
+      const auto now = Clock::now();
+      last_frame_at = now;
+      if (smp.sample_period_us == 1000) at_1k.add(now);
+      if (smp.sample_period_us == 250) at_4k.add(now);
       if (smp.sample_period_us == 10000) ++n100;
     }
     if (!any) std::this_thread::sleep_for(std::chrono::milliseconds(1));
     ASSERT_EQ(qemu.exited(), -1) << "qemu ended mid-stream (fault -> semihosting exit)";
+    ASSERT_LT(Clock::now() - last_frame_at, kHangGuard)
+        << "hang guard: no frame for 60 s after " << frames.size() << " frames (" << traj_frames() << " of " << ticks
+        << " of the trajectory): " << link.stats().last_error;
     if (!have_m0) {
       ASSERT_LT(frames.size(), 3000u) << "the trajectory never started";
     }
@@ -316,8 +269,6 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   ASSERT_EQ(qemu.exited(), -1) << "qemu ended";
   qemu.stop();
   const double stream_s = std::chrono::duration<double>(Clock::now() - t_connected).count();
-  ASSERT_GE(traj_frames(), ticks) << "stream too slow: " << traj_frames() << " of " << ticks << " frames in 25 s";
-  ASSERT_GE(n100, 30u) << "the 100 Hz phase did not arrive in 25 s";
   // the link saw what the device sent: no loss, no bad frame after the join, one connection
   EXPECT_EQ(st.lost, 0u);
   EXPECT_EQ(st.gaps, 0u);
@@ -422,10 +373,13 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
   EXPECT_EQ(bad_time, 0u);
   EXPECT_EQ(frames.back().sample_period_us, 10000u);
 
-  const double fps = n4k > 1 ? static_cast<double>(n4k - 1) / std::chrono::duration<double>(t4k_last - t4k_first).count() : 0.0;
+  // throughput: a figure of this machine and its load, not a pass/fail criterion
   const double total_s = std::chrono::duration<double>(Clock::now() - t_begin).count();
-  std::printf("qemu bench (rig::Link over PosixPort): %zu frames checked (%zu before the trajectory, trajectory %zu ticks); 4 kHz phase: %zu frames at %.0f frames/s sustained (qemu + pty); "
-              "max |dt - period| %lld us; stream %.2f s, whole test %.2f s\n",
-              frames.size(), m0, ticks, n4k, fps, max_dev_us, stream_s, total_s);
-  RecordProperty("frames_per_s_4khz", static_cast<int>(fps));
+  std::printf("qemu bench (rig::Link over PosixPort): %zu frames checked (%zu before the trajectory, trajectory %zu ticks); "
+              "throughput (qemu + pty, wall clock): 1 kHz phase %zu frames at %.0f frames/s, 4 kHz phase %zu frames at "
+              "%.0f frames/s; max |dt - period| %lld us (device time); stream %.2f s, whole test %.2f s\n",
+              frames.size(), m0, ticks, at_1k.frames, at_1k.per_s(), at_4k.frames, at_4k.per_s(), max_dev_us, stream_s,
+              total_s);
+  RecordProperty("frames_per_s_1khz", static_cast<int>(at_1k.per_s()));
+  RecordProperty("frames_per_s_4khz", static_cast<int>(at_4k.per_s()));
 }

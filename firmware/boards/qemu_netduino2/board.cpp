@@ -20,6 +20,7 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "bench_info.h"
 #include "cathlab_fw/app.hpp"
 #include "cathlab_fw/board.h"
 #include "cathlab_fw/spsc.hpp"
@@ -52,8 +53,10 @@ volatile std::uint32_t g_rx_errors = 0;
 
 cathlab::fw::App g_app;
 
-// a stand-in for the box: its 2000-count insertion encoder on the box's 20 mm wheel and 40:40 pulleys
-const cathlab::fw::BoardInfo kInfo{"qemu-netduino2", 16, {2000, 4096}, true, 20000, 40, 40};
+const cathlab::fw::BoardInfo kInfo{bench_info::kBoardId, bench_info::kCounterBits,
+                                   {bench_info::kInsertionCountsPerRev, bench_info::kTwistCountsPerRev}, true,
+                                   bench_info::kInsertionWheelDiameterUm, bench_info::kTwistSleeveTeeth,
+                                   bench_info::kTwistEncoderTeeth};
 
 }  // namespace
 

@@ -565,7 +565,8 @@ void usage() {
       "            [--wheel-mm 20] [--out rig-calibration.json] [--simulate [--sim-slip 0.005]]\n"
       "  record    --out FILE [--port P] [--rate HZ] [--duration S] [--frames N]\n"
       "  replay    FILE [--calibration F] [--out TRAJ]\n"
-      "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]\n\n"
+      "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]\n"
+      "  emulate   [--image qemu_netduino2.elf] [--link PATH] [--rate HZ] [--qemu PROG] [--duration S]\n\n"
       "port options: --port PATH (default: the rig's USB bridge by VID/PID), --baud B, --posix | --serial\n");
 }
 
@@ -590,6 +591,7 @@ int rig_main(int argc, char** argv) {
     if (tool == "record") return cmd_record(a);
     if (tool == "replay") return cmd_replay(a);
     if (tool == "soak") return cmd_soak(a);
+    if (tool == "emulate") { int rig_emulate_main(int, char**); return rig_emulate_main(argc - 1, argv + 1); }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cathlab rig %s: %s\n", tool.c_str(), e.what());
     return 2;
