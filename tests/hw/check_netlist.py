@@ -645,6 +645,21 @@ def check_wiring(rows: list[dict], pm: dict, board: dict) -> tuple[list[str], li
     return errors, passed
 
 
+def count_missed(cases, check_fn) -> int:
+    """runs each (name, expected error text, make inputs) case through check_fn, prints whether
+    the break was caught, and returns how many were missed"""
+    missed = 0
+    for name, expect, make_inputs in cases:
+        errors, _ = check_fn(*make_inputs())
+        caught = [e for e in errors if expect in e]
+        if caught:
+            print(f"caught   {name}: {caught[0]}")
+        else:
+            missed += 1
+            print(f"MISSED   {name}: expected an error containing '{expect}', got {errors or 'none'}")
+    return missed
+
+
 def wiring_self_test(rows0: list[dict], pm0: dict, board0: dict) -> int:
     """broken wiring tables and pin maps that check_wiring must report; returns the misses"""
     def with_rows(mutate):
@@ -692,16 +707,7 @@ def wiring_self_test(rows0: list[dict], pm0: dict, board0: dict) -> int:
     if errs:
         print("wiring self-test: the unmodified table already fails:\n  " + "\n  ".join(errs))
         return len(cases)
-    missed = 0
-    for name, expect, run in cases:
-        rows, pm, board = run()
-        errors, _ = check_wiring(rows, pm, board)
-        caught = [e for e in errors if expect in e]
-        if caught:
-            print(f"caught   {name}: {caught[0]}")
-        else:
-            missed += 1
-            print(f"MISSED   {name}: expected an error containing '{expect}', got {errors or 'none'}")
+    missed = count_missed(cases, check_wiring)
     print(f"wiring self-test: {len(cases) - missed}/{len(cases)} faults caught")
     return missed
 
@@ -839,19 +845,10 @@ def self_test(nl0: Netlist, pm0: dict) -> int:
     nl_case("a part without a part number", "C1", no_mpn)
 
     errs, _ = check(nl0, pm0)
-    failed = 0
     if errs:
         print("self-test: the unmodified inputs already fail:\n  " + "\n  ".join(errs))
         return 1
-    for name, expect, run in cases:
-        nl, pm = run()
-        errors, _ = check(nl, pm)
-        caught = [e for e in errors if expect in e]
-        if caught:
-            print(f"caught   {name}: {caught[0]}")
-        else:
-            failed += 1
-            print(f"MISSED   {name}: expected an error containing '{expect}', got {errors or 'none'}")
+    failed = count_missed(cases, check)
     # bad input must be a clear error, not a crash
     for name, bad, expect in (("pin without 'pin'", {"signal": "X", "function": "GPIO"}, "pins[0]: missing"),
                               ("package_pin not an int", {"signal": "X", "pin": "PA0", "function": "GPIO",
