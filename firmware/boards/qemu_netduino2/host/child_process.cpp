@@ -66,8 +66,8 @@ bool ChildProcess::read_until(const std::string& marker, char end, int timeout_m
       const auto stop = text.find(end, at + marker.size());
       if (stop != std::string::npos) {
         value = text.substr(at + marker.size(), stop - at - marker.size());
-        seen = text.substr(0, stop);
-        pending_ = text.substr(stop);
+        seen = text.substr(0, stop + 1);
+        pending_ = text.substr(stop + 1);
         return true;
       }
     }

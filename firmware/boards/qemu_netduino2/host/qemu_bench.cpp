@@ -28,7 +28,11 @@ bool QemuBench::start(const QemuBenchConfig& config, std::string& error) {
   if (!qemu_.start(qemu_bench_args(config), error)) return false;
   // "char device redirected to /dev/pts/N (label rig)"
   std::string seen;
-  if (qemu_.read_until("redirected to ", ' ', config.pty_report_timeout_ms, pty_, seen)) return true;
+  if (qemu_.read_until("redirected to ", ' ', config.pty_report_timeout_ms, pty_, seen)) {
+    std::string rest;
+    qemu_.read_until("", '\n', config.pty_report_timeout_ms, rest, seen);  // " (label rig)"
+    return true;
+  }
   error = "qemu did not report its pty; output: " + seen;
   stop();
   return false;

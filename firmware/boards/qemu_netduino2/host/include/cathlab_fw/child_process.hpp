@@ -20,7 +20,8 @@ class ChildProcess {
   // argv[0] without '/' is looked up on PATH; false with `error` set
   bool start(const std::vector<std::string>& argv, std::string& error);
   // reads the output until `marker` appears and is followed by `end`; `value` gets the text in
-  // between. false after timeout_ms or when the output ends; `seen` holds what was read
+  // between, and what follows `end` is left for the next read. false after timeout_ms or when
+  // the output ends; `seen` holds what was read (up to `end`)
   bool read_until(const std::string& marker, char end, int timeout_ms, std::string& value, std::string& seen);
   // what the child wrote since the last read (never blocks)
   std::string take_output();
