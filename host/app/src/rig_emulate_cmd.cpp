@@ -18,6 +18,7 @@
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/port.hpp"
 #include "cathlab/rig/pty.hpp"
+#include "cathlab/rig/status_text.hpp"
 #include "cathlab_fw/qemu_bench.hpp"
 #include "cli.hpp"
 
@@ -35,30 +36,47 @@ std::string program_path() {
   return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : std::string("cathlab");
 }
 
-// one connection with the host's link: handshake, set the rate, wait for the first frame that
-// ran at the new period (the device applies a rate at a tick boundary), stop the stream. The box
-// keeps the rate for the next host (a host that asks for its own rate changes it again).
+wire::HostCommand command(pb_size_t tag) {
+  wire::HostCommand c = cathlab_rig_HostCommand_init_zero;
+  c.which_body = tag;
+  return c;
+}
+
+// one connection with the host's link: once the stream runs, set the rate (again every 0.5 s:
+// commands written while qemu is still connecting the pty can be lost) until a frame ran at the
+// new period, clear the status flags that boot-time bytes raised, stop the stream. The box keeps
+// the rate for the next host (a host that asks for its own rate changes it again).
 bool set_device_rate(const std::string& pty, std::uint32_t rate_hz, std::string& error) {
   rig::LinkConfig lc;
   lc.open = rig::port_opener(rig::PortSpec{pty, rig::PortKind::kPosix, rig::kDefaultBaud});
-  lc.rate_hz = rate_hz;
+  lc.rate_hz = 0;
   lc.handshake_attempts = 50;  // qemu forwards the pty only once it notices the open
   rig::Link link(lc);
   link.start();
   const std::uint32_t period_us = (1000000u + rate_hz / 2u) / rate_hz;
+  wire::HostCommand set_rate = command(cathlab_rig_HostCommand_set_rate_tag);
+  set_rate.body.set_rate.rate_hz = rate_hz;
   bool at_rate = false;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  rig::RigSample s;
+  auto next_send = std::chrono::steady_clock::now();
+  const auto deadline = next_send + std::chrono::seconds(20);
   while (!at_rate && std::chrono::steady_clock::now() < deadline && !g_emulate_stop.load()) {
-    rig::RigSample s;
     while (!at_rate && link.pop(s)) at_rate = s.sample_period_us == period_us;
+    if (!at_rate && link.stats().frames > 0 && std::chrono::steady_clock::now() >= next_send) {
+      link.send(set_rate);
+      next_send = std::chrono::steady_clock::now() + std::chrono::milliseconds(500);
+    }
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
+  if (at_rate) link.send(command(cathlab_rig_HostCommand_clear_status_tag));
   link.stop();
   if (!at_rate) {
     const rig::LinkStats st = link.stats();
     error = st.frames == 0 ? "no stream from the emulated box: " + st.last_error
                            : "no frame at " + std::to_string(period_us) + " us from the emulated box (" +
-                                 std::to_string(st.frames) + " frames; " + st.last_error + ")";
+                                 std::to_string(st.frames) + " frames, the last at " +
+                                 std::to_string(s.sample_period_us) + " us with status " +
+                                 rig::describe_status(s.status) + "; " + st.last_error + ")";
     return false;
   }
   return true;
