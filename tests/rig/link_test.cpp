@@ -96,6 +96,56 @@ TEST_F(LinkTest, HandshakeReadsDeviceInfoAndSetsTheRate) {
   EXPECT_GT(link_->stats().consumer_latency_us, 0.0);
 }
 
+// a port that loses the host's first set_rate on the way to the device (a UART overrun while
+// the box boots, as seen with the qemu bench target), and passes everything else
+class LosesFirstSetRate final : public BytePort {
+ public:
+  explicit LosesFirstSetRate(std::unique_ptr<BytePort> inner) : inner_(std::move(inner)) {
+    const std::uint8_t d = wire::kDelimiter;
+    decoder_.feed(&d, 1, [](const wire::HostCommand&) {});
+  }
+  IoResult read(std::uint8_t* buf, std::size_t cap, int timeout_ms) override { return inner_->read(buf, cap, timeout_ms); }
+  IoResult write(const std::uint8_t* data, std::size_t n, int timeout_ms) override {
+    bool set_rate = false;
+    decoder_.feed(data, n, [&](const wire::HostCommand& c) { set_rate = c.which_body == cathlab_rig_HostCommand_set_rate_tag; });
+    if (set_rate && lost_ == 0) {
+      ++lost_;
+      return {IoStatus::kOk, n};
+    }
+    return inner_->write(data, n, timeout_ms);
+  }
+  void flush_input() override { inner_->flush_input(); }
+  std::string name() const override { return inner_->name(); }
+  std::string last_error() const override { return inner_->last_error(); }
+  static inline int lost_ = 0;
+
+ private:
+  std::unique_ptr<BytePort> inner_;
+  wire::HostCommandDecoder decoder_;
+};
+
+TEST(LinkRate, ALostSetRateIsSentAgainUntilTheFramesShowTheRate) {
+  SimRig sim;
+  sim.start();
+  LinkConfig lc;
+  lc.rate_hz = 500;
+  lc.open = [inner = test::sim_opener(sim)] { return std::make_unique<LosesFirstSetRate>(inner()); };
+  Link link(lc);
+  link.start();
+  RigSample s;
+  std::uint32_t period_us = 0;
+  const bool reached = wait_until(
+      [&] {
+        while (link.pop(s)) period_us = s.sample_period_us;
+        return period_us == 2000u;
+      },
+      3000);
+  link.stop();
+  sim.stop();
+  EXPECT_EQ(LosesFirstSetRate::lost_, 1);
+  EXPECT_TRUE(reached) << "frames still report " << period_us << " us";
+}
+
 TEST_F(LinkTest, ClearsTheStatusTheDeviceHadBeforeTheHostConnectedAndKeepsIt) {
   sim_ = std::make_unique<SimRig>();
   truth_.attach(*sim_);

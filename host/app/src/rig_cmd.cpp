@@ -738,13 +738,9 @@ void usage() {
       "            [--wheel-mm D (default: the device's)] [--out rig-calibration.json]\n"
       "            [--simulate [--sim-slip 0.005]]\n"
       "  record    --out FILE [--port P] [--rate HZ] [--duration S] [--frames N]\n"
-      "  replay    FILE [--calibration F [--force-calibration]] [--out TRAJ]   (exit 3: damaged recording)
-"
-      "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]
-"
-      "  emulate   [--image qemu_netduino2.elf] [--link PATH] [--rate HZ] [--qemu PROG] [--duration S]
-
-"
+      "  replay    FILE [--calibration F [--force-calibration]] [--out TRAJ]   (exit 3: damaged recording)\n"
+      "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]\n"
+      "  emulate   [--image qemu_netduino2.elf] [--link PATH] [--rate HZ] [--qemu PROG] [--duration S]\n\n"
       "port options: --port PATH (default: the rig's USB bridge by VID/PID), --baud B, --posix | --serial\n");
 }
 

@@ -17,6 +17,9 @@ namespace cathlab::rig {
 
 namespace {
 constexpr int kWriteTimeoutMs = 100;
+// set_rate takes effect at the next tick; this many frames later at the old period it was lost
+constexpr int kFramesBeforeRateResend = 50;
+constexpr int kRateResends = 3;
 
 wire::HostCommand command_of(pb_size_t tag) {
   wire::HostCommand c = cathlab_rig_HostCommand_init_zero;
@@ -44,6 +47,10 @@ struct Link::Connection {
   // tick boundary (the first frames still carry the old period), so a slower rate would
   // otherwise look like a stall between the last old-period frame and the first new one
   std::int64_t requested_period_ns{0};
+  // frames still at the old period since set_rate was (re)sent, and the re-sends: a command byte
+  // lost on the way (a UART overrun while the device boots) would otherwise leave the old rate
+  int frames_at_old_rate{0};
+  int rate_resends{0};
   std::vector<std::uint8_t> pending;  // bytes read after the DeviceInfo in the handshake's last read
   // the connected box, stamped on every sample
   std::uint32_t device_uid{0};
@@ -347,7 +354,21 @@ void Link::on_message(BytePort& port, Connection& c, const wire::DeviceMessage& 
       c.period_ns = std::int64_t{f.sample_period_us} * 1000;
       if (c.requested_period_ns != 0) {
         // rounded to the microsecond by the device
-        if (std::abs(c.period_ns - c.requested_period_ns) < 1000) c.requested_period_ns = 0;
+        if (std::abs(c.period_ns - c.requested_period_ns) < 1000) {
+          c.requested_period_ns = 0;
+        } else if (++c.frames_at_old_rate >= kFramesBeforeRateResend) {
+          c.frames_at_old_rate = 0;
+          if (c.rate_resends++ < kRateResends) {
+            wire::HostCommand sr = command_of(cathlab_rig_HostCommand_set_rate_tag);
+            sr.body.set_rate.rate_hz = cfg_.rate_hz;
+            write_command(port, sr);
+          } else {
+            set_error("the device on " + port.name() + " kept " + std::to_string(1000000 / std::max(1u, f.sample_period_us)) +
+                      " Hz after " + std::to_string(kRateResends + 1) + " requests for " + std::to_string(cfg_.rate_hz) +
+                      " Hz");
+            c.requested_period_ns = 0;
+          }
+        }
         c.period_ns = std::max(c.period_ns, c.requested_period_ns);
       }
       if (c.stalled) {
