@@ -25,12 +25,16 @@
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
+#include <numbers>
 #include <random>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "bench_info.h"
+#include "cathlab/rig/calibration.hpp"
+#include "cathlab/rig/recording.hpp"
+#include "cathlab/rig/rig_state.hpp"
 #include "cathlab/rig/box.hpp"
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/port.hpp"
@@ -382,4 +386,29 @@ TEST(QemuBench, TrajectoryStreamsExactlyThroughQemuAndPty) {
               total_s);
   RecordProperty("frames_per_s_1khz", static_cast<int>(at_1k.per_s()));
   RecordProperty("frames_per_s_4khz", static_cast<int>(at_4k.per_s()));
+
+  // 5. uncalibrated millimetres on this target: what monitor and run show (a RigTracker with no
+  // file, following the box), what replay shows (a recording of these frames, read back), and
+  // calibrate's nominal scale (nominal_calibration of the DeviceInfo) are one number: π·20 mm
+  // per 2000 counts, not the 4096 counts per rev of another box
+  const cathlab::rig::Calibration nominal = cathlab::rig::nominal_calibration(info);
+  EXPECT_NEAR(nominal.insertion.scale, std::numbers::pi * 20.0 / 2000.0, 1e-15);
+  EXPECT_NEAR(nominal.twist.scale, 2.0 * std::numbers::pi / 4096.0, 1e-15);
+  cathlab::rig::RigTracker live;
+  for (const auto& f : frames) live.apply(f);
+  const double counts = static_cast<double>(live.state().insertion_counts);
+  ASSERT_NE(counts, 0.0);
+  EXPECT_DOUBLE_EQ(live.state().insertion.value, counts * nominal.insertion.scale);
+  const std::string rec = ::testing::TempDir() + "qemu_bench.rec";
+  {
+    cathlab::rig::RecordingWriter w(rec);
+    w.device(info);
+    for (const auto& f : frames) w.write(f);
+    w.flush();
+  }
+  const auto recording = cathlab::rig::read_recording(rec);
+  const auto traj = cathlab::rig::replay(recording.samples, cathlab::rig::nominal_until_connected());
+  ASSERT_FALSE(traj.empty());
+  EXPECT_DOUBLE_EQ(traj.back().insertion_mm, live.state().insertion.value);
+  std::remove(rec.c_str());
 }
