@@ -22,7 +22,6 @@ add_library(cathlab_rig STATIC
   src/sim_rig.cpp
   src/motion.cpp
   src/recording.cpp
-  src/soak.cpp
   src/status_text.cpp)
 target_include_directories(cathlab_rig PUBLIC include PRIVATE src)
 target_link_libraries(cathlab_rig PUBLIC cathlab_shared Threads::Threads

@@ -6,7 +6,7 @@ if(TARGET cathlab_nav)
   cathlab_warnings(harden_tests)
 endif()
 if(TARGET cathlab_soak)
-  cathlab_test(harden_soak_tests soak_test.cpp LIBS cathlab_soak LABELS harden)
+  cathlab_test(harden_soak_tests app_soak_test.cpp wire_soak_test.cpp LIBS cathlab_soak LABELS harden)
   cathlab_warnings(harden_soak_tests)
 endif()
 # regressions of the fuzz findings

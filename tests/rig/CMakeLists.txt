@@ -3,4 +3,3 @@ cathlab_test(rig_tests
   calibration_test.cpp calibration_io_test.cpp motion_test.cpp recording_test.cpp status_text_test.cpp
   index_check_test.cpp calibration_pass_test.cpp
   LIBS cathlab_rig LABELS rig)
-cathlab_test(rig_soak_tests soak_test.cpp LIBS cathlab_rig LABELS rig)

@@ -4,6 +4,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <type_traits>
 
 namespace cathlab {
 namespace {
@@ -13,6 +14,20 @@ TEST(Units, MillimetreMetreConversionRoundTrips) {
   EXPECT_DOUBLE_EQ(to_metres(a).value, 0.0125);
   EXPECT_DOUBLE_EQ(to_mm(to_metres(a)).value, 12.5);
 }
+
+// the unit is the type: mixing units does not compile, and arithmetic keeps the type
+template <class A, class B>
+concept Addable = requires(A a, B b) { a + b; };
+template <class A, class B>
+concept Comparable = requires(A a, B b) { a < b; };
+static_assert(Addable<Millimetres, Millimetres>);
+static_assert(!Addable<Millimetres, Metres>);
+static_assert(!Addable<Millimetres, Radians>);
+static_assert(!Addable<Millimetres, double>);
+static_assert(!Comparable<Metres, Millimetres>);
+static_assert(!std::is_convertible_v<double, Millimetres>);  // explicit construction only
+static_assert(std::is_same_v<decltype(Millimetres{} * 2.0), Millimetres>);
+static_assert(std::is_same_v<decltype(Millimetres{} / Millimetres{}), double>);
 
 TEST(Units, QuantityArithmeticKeepsUnit) {
   using namespace literals;

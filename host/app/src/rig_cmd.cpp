@@ -5,7 +5,7 @@
 //   calibrate  guided encoder calibration → calibration file
 //   record     rig samples with host timestamps → recording file
 //   replay     a recording → trajectory (deterministic, bit for bit)
-//   soak       the fault-injection soak with a chosen size
+//   emulate    the firmware's bench image under qemu, on a pty
 #include <poll.h>
 #include <termios.h>
 #include <unistd.h>
@@ -39,7 +39,6 @@
 #include "cathlab/rig/recording.hpp"
 #include "cathlab/rig/rig_state.hpp"
 #include "cathlab/rig/sim_rig.hpp"
-#include "cathlab/rig/soak.hpp"
 #include "cathlab/rig/status_text.hpp"
 #include "cathlab/wire/protocol_version.hpp"
 #include "command.hpp"
@@ -696,36 +695,6 @@ int cmd_calibrate(Args& a) {
   return fi.bad || ft.bad ? 3 : 0;
 }
 
-// ---------------------------------------------------------------- soak
-int cmd_soak(Args& a) {
-  SoakConfig c;
-  c.frames = static_cast<std::uint64_t>(a.num("--frames", 1e6));
-  c.drop_probability = a.num("--drop", 0.001);
-  c.corrupt_probability = a.num("--corrupt", 0.01);
-  c.seed = static_cast<std::uint64_t>(a.num("--seed", static_cast<double>(c.seed)));
-  c.timeout_s = static_cast<int>(a.num("--timeout", 3600));
-  a.rest();
-  const SoakResult r = run_soak(c);
-  if (!r.completed) {
-    std::fprintf(stderr, "soak: %s\n", r.error.c_str());
-    return 1;
-  }
-  std::printf("soak: %llu frames in %.2f s (%.0f frames/s, %.1f MB)\n", static_cast<unsigned long long>(c.frames),
-              r.seconds, static_cast<double>(c.frames) / r.seconds, static_cast<double>(r.bytes) * 1e-6);
-  std::printf("  injected   %llu dropped, %llu corrupted\n", static_cast<unsigned long long>(r.dropped),
-              static_cast<unsigned long long>(r.corrupted));
-  std::printf("  accepted   %llu, wrong %llu, corrupted-but-accepted %llu\n", static_cast<unsigned long long>(r.accepted),
-              static_cast<unsigned long long>(r.wrong), static_cast<unsigned long long>(r.corrupted_accepted));
-  std::printf("  missing    %llu in %llu runs (%llu intact frames taken by a neighbour's corruption)\n",
-              static_cast<unsigned long long>(r.missing), static_cast<unsigned long long>(r.missing_runs),
-              static_cast<unsigned long long>(r.collateral));
-  std::printf("  link       lost %llu in %llu gaps, %llu errors (%llu crc), %llu queue overflows -> gaps %s\n",
-              static_cast<unsigned long long>(r.link_lost), static_cast<unsigned long long>(r.link_gaps),
-              static_cast<unsigned long long>(r.link_errors), static_cast<unsigned long long>(r.link_crc),
-              static_cast<unsigned long long>(r.queue_overflows), r.gaps_exact() ? "exact" : "MISMATCH");
-  return r.wrong == 0 && r.gaps_exact() ? 0 : 1;
-}
-
 void usage() {
   std::printf(
       "usage: cathlab rig <tool> [options]\n\n"
@@ -739,7 +708,6 @@ void usage() {
       "            [--simulate [--sim-slip 0.005]]\n"
       "  record    --out FILE [--port P] [--rate HZ] [--duration S] [--frames N]\n"
       "  replay    FILE [--calibration F [--force-calibration]] [--out TRAJ]   (exit 3: damaged recording)\n"
-      "  soak      [--frames 1e6] [--drop 0.001] [--corrupt 0.01] [--seed N]\n"
       "  emulate   [--image qemu_netduino2.elf] [--link PATH] [--rate HZ] [--qemu PROG] [--duration S]\n\n"
       "port options: --port PATH (default: the rig's USB bridge by VID/PID), --baud B, --posix | --serial\n");
 }
@@ -764,7 +732,6 @@ int rig_main(int argc, char** argv) {
     if (tool == "calibrate") return cmd_calibrate(a);
     if (tool == "record") return cmd_record(a);
     if (tool == "replay") return cmd_replay(a);
-    if (tool == "soak") return cmd_soak(a);
     if (tool == "emulate") { int rig_emulate_main(int, char**); return rig_emulate_main(argc - 1, argv + 1); }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "cathlab rig %s: %s\n", tool.c_str(), e.what());

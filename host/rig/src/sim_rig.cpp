@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cstdio>
 
+#include "cathlab/rig/bit_flips.hpp"
 #include "cathlab/rig/port.hpp"
 #include "cathlab_fw/sim_board.hpp"
 
@@ -284,20 +285,7 @@ void SimRig::frame_out(const wire::RigFrame& f, std::uint8_t* buf, std::size_t n
   } else {
     if (faults_.corrupt_probability > 0.0 && u(rng_) < faults_.corrupt_probability) {
       fate = FrameFate::kCorrupted;
-      // 1..3 distinct bits (the same bit twice would be no corruption)
-      const int flips = 1 + static_cast<int>(rng_() % 3);
-      std::size_t done[3] = {};
-      for (int k = 0; k < flips; ++k) {
-        std::size_t bit = rng_() % (n * 8);
-        for (int g = 0; g < k; ++g) {
-          if (done[g] == bit) {
-            bit = rng_() % (n * 8);
-            g = -1;
-          }
-        }
-        done[k] = bit;
-        buf[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
-      }
+      flip_distinct_bits(buf, n, 1 + static_cast<int>(rng_() % 3), rng_);
     }
     queue_bytes(buf, n);
   }

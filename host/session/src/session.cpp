@@ -361,10 +361,10 @@ void finish(SessionResult& res, const SessionConfig& cfg, const Tally& t, Sim& s
   const int tv = sim.engine().tip_vessel();
   m.tip_vessel = tv >= 0 ? tree.vessel(tv).name : "";
   for (int i : t.visited) m.tip_vessels_visited.push_back(tree.vessel(i).name);
-  m.step_ms = percentiles(t.step_ms);
-  m.render_ms = percentiles(t.render_ms);
-  m.latency_ms = percentiles(t.latency_ms);
-  m.pedal_ms = percentiles(t.pedal_ms);
+  m.step_ms = stats::percentiles(t.step_ms);
+  m.render_ms = stats::percentiles(t.render_ms);
+  m.latency_ms = stats::percentiles(t.latency_ms);
+  m.pedal_ms = stats::percentiles(t.pedal_ms);
   m.pedal_frames_max = t.pedal_frames_max;
   m.rig_samples = t.rig_samples;
   res.log.trajectory_hash = sim.hash();
@@ -416,18 +416,6 @@ void validate(const SessionConfig& c) {
   const std::string s = nav::validate_settings(c.nav);
   if (!s.empty()) throw std::invalid_argument("nav: " + s);
   render::validate(c.fluoro);
-}
-
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  p.n = static_cast<std::int64_t>(v.size());
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  auto q = [&](double f) { return v[std::min(v.size() - 1, static_cast<std::size_t>(f * static_cast<double>(v.size())))]; };
-  p.p50 = q(0.5);
-  p.p99 = q(0.99);
-  p.max = v.back();
-  return p;
 }
 
 std::shared_ptr<const vessel::Scene> load_scene(const std::string& spec) {

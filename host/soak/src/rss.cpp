@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "cathlab/soak/soak.hpp"
+#include "cathlab/soak/app_soak.hpp"
 
 namespace cathlab::soak {
 
@@ -21,22 +21,6 @@ double rss_mb() {
   }
   std::fclose(f);
   return kb < 0 ? -1.0 : kb / 1024.0;
-}
-
-// nearest-rank percentiles
-Percentiles percentiles(std::vector<double> v) {
-  Percentiles p;
-  p.n = v.size();
-  if (v.empty()) return p;
-  std::sort(v.begin(), v.end());
-  auto rank = [&](double q) {
-    const auto k = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-    return v[std::min(v.size() - 1, k == 0 ? 0 : k - 1)];
-  };
-  p.p50 = rank(0.50);
-  p.p99 = rank(0.99);
-  p.max = v.back();
-  return p;
 }
 
 }  // namespace cathlab::soak

@@ -15,16 +15,13 @@
 #include <vector>
 
 #include "bench_states.hpp"
+#include "cathlab/stats/percentiles.hpp"
 
 namespace {
 
 using namespace cathlab;
 
-double p99(const std::vector<double>& v) {
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  return s[std::min(s.size() - 1, static_cast<size_t>(0.99 * static_cast<double>(s.size())))];
-}
+double p99(const std::vector<double>& v) { return stats::quantile(v, 0.99); }
 
 nav::Engine& arch_engine(double inserted_m) {
   static std::unique_ptr<nav::Engine> eng;

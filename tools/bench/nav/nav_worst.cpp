@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "cathlab/nav/engine.hpp"
+#include "cathlab/stats/percentiles.hpp"
 #include "fixtures.hpp"
 
 namespace {
@@ -48,10 +49,7 @@ struct Walk {
   }
 };
 
-double pct(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v[std::min(v.size() - 1, static_cast<size_t>(q * static_cast<double>(v.size())))];
-}
+double pct(const std::vector<double>& v, double q) { return cathlab::stats::quantile(v, q); }
 
 }  // namespace
 

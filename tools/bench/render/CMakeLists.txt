@@ -1,1 +1,1 @@
-cathlab_benchmark(bench_render render_bench.cpp LIBS cathlab_render)
+cathlab_benchmark(bench_render render_bench.cpp LIBS cathlab_render cathlab_stats)

@@ -15,6 +15,7 @@
 
 #include "cathlab/render/fluoroscope.hpp"
 #include "cathlab/render/scenes.hpp"
+#include "cathlab/stats/percentiles.hpp"
 
 namespace {
 
@@ -111,10 +112,10 @@ void SessionLatency(benchmark::State& state) {
       ms.push_back(std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
     }
   }
-  std::sort(ms.begin(), ms.end());
-  state.counters["p50_ms"] = ms[ms.size() / 2];
-  state.counters["p99_ms"] = ms[std::min(ms.size() - 1, ms.size() * 99 / 100)];
-  state.counters["max_ms"] = ms.back();
+  const cathlab::stats::Percentiles p = cathlab::stats::percentiles(ms);
+  state.counters["p50_ms"] = p.p50;
+  state.counters["p99_ms"] = p.p99;
+  state.counters["max_ms"] = p.max;
 }
 
 }  // namespace

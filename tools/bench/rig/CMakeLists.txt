@@ -1,2 +1,2 @@
-cathlab_benchmark(bench_rig latency_bench.cpp LIBS cathlab_rig)
+cathlab_benchmark(bench_rig latency_bench.cpp LIBS cathlab_rig cathlab_stats)
 cathlab_warnings(bench_rig)

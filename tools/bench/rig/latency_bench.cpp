@@ -21,6 +21,7 @@
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/pty.hpp"
 #include "cathlab/rig/sim_rig.hpp"
+#include "cathlab/stats/percentiles.hpp"
 
 namespace {
 
@@ -45,11 +46,7 @@ void serve_handshake(const Pty& pty) {
   }
 }
 
-double percentile(std::vector<double> v, double p) {
-  std::sort(v.begin(), v.end());
-  const std::size_t i = std::min(v.size() - 1, static_cast<std::size_t>(p * static_cast<double>(v.size() - 1) + 0.5));
-  return v[i];
-}
+double percentile(const std::vector<double>& v, double p) { return cathlab::stats::quantile(v, p); }
 
 void BM_LinkLatency(benchmark::State& state) {
   const bool paced = state.range(0) != 0;

@@ -40,6 +40,7 @@
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/rig_state.hpp"
 #include "cathlab/session/log.hpp"
+#include "cathlab/stats/percentiles.hpp"
 #include "cathlab/vessel/scene.hpp"
 
 namespace cathlab::session {
@@ -103,11 +104,7 @@ class FrontEnd {
   virtual std::vector<UserInput> poll() = 0;  // never blocks
 };
 
-struct Percentiles {
-  std::int64_t n = 0;
-  double p50 = 0.0, p99 = 0.0, max = 0.0;
-};
-Percentiles percentiles(std::vector<double> v);
+using stats::Percentiles;
 
 struct Metrics {
   std::int64_t frames = 0, pngs = 0, steps = 0;

@@ -1,4 +1,4 @@
-#include "cathlab/rig/soak.hpp"
+#include "cathlab/soak/wire_soak.hpp"
 
 #include <poll.h>
 #include <unistd.h>
@@ -10,11 +10,15 @@
 #include <thread>
 #include <vector>
 
+#include "cathlab/rig/bit_flips.hpp"
 #include "cathlab/rig/link.hpp"
 #include "cathlab/rig/pty.hpp"
 #include "cathlab/rig/sim_rig.hpp"
 
-namespace cathlab::rig {
+namespace cathlab::soak {
+
+using namespace cathlab::rig;
+
 namespace {
 
 enum Fate : std::uint8_t { kSent = 0, kDropped = 1, kCorrupted = 2 };
@@ -38,22 +42,6 @@ wire::RigFrame frame_of(std::uint32_t seq) {
   return f;
 }
 
-// flips k different bits (a bit flipped twice would be no corruption at all)
-void flip_distinct_bits(std::uint8_t* b, std::size_t n, int k, std::mt19937_64& rng) {
-  std::size_t done[3] = {};
-  for (int f = 0; f < k; ++f) {
-    std::size_t bit = 0;
-    bool fresh = false;
-    while (!fresh) {
-      bit = rng() % (n * 8);
-      fresh = true;
-      for (int g = 0; g < f; ++g) fresh = fresh && done[g] != bit;
-    }
-    done[f] = bit;
-    b[bit / 8] ^= static_cast<std::uint8_t>(1u << (bit % 8));
-  }
-}
-
 bool write_all(int fd, const std::uint8_t* p, std::size_t n, const std::atomic<bool>& run) {
   while (n > 0 && run.load()) {
     const ssize_t w = ::write(fd, p, n);
@@ -71,10 +59,10 @@ bool write_all(int fd, const std::uint8_t* p, std::size_t n, const std::atomic<b
 
 }  // namespace
 
-SoakResult run_soak(const SoakConfig& cfg) {
-  SoakResult res;
+WireSoakResult run_wire_soak(const WireSoakConfig& cfg) {
+  WireSoakResult res;
   if (cfg.frames < 2 || cfg.frames > 0xFFFFFFF0ull) {
-    res.error = "SoakConfig.frames: must be in [2, 2^32 - 16]";
+    res.error = "WireSoakConfig.frames: must be in [2, 2^32 - 16]";
     return res;
   }
   Pty pty;
@@ -234,4 +222,4 @@ SoakResult run_soak(const SoakConfig& cfg) {
   return res;
 }
 
-}  // namespace cathlab::rig
+}  // namespace cathlab::soak

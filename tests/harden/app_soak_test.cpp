@@ -1,11 +1,13 @@
-// soak tests: the CI-sized run of `cathlab soak` (60 s of the trainer's session against the
-// simulated rig at 4 kHz with faults; CATHLAB_SOAK_SECONDS to change) and 100 unplug / replug
+// soak tests: the CI-sized run of `cathlab soak` (24 s of the trainer's session against the
+// simulated rig at 4 kHz with 15 rounds of faults, as many as `cathlab soak`'s 60 s at its 4 s
+// interval; CATHLAB_SOAK_SECONDS to change the length, the rounds scale with it) and 100 unplug / replug
 // cycles. Functional checks only (no timing asserts): the host state is exactly the rig's at
 // every rig update and at the end, the engine solved for it, faults really happened and were
 // all counted, the pedals reached the frames, the catheter stays inside the wall, memory does
 // not grow beyond the session log. Figures (step-time percentiles, reconnect times) go to stdout.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -17,7 +19,7 @@
 #include "cathlab/rig/port.hpp"
 #include "cathlab/rig/sim_rig.hpp"
 
-#include "cathlab/soak/soak.hpp"
+#include "cathlab/soak/app_soak.hpp"
 
 namespace cathlab::soak {
 namespace {
@@ -28,13 +30,17 @@ double env_or(const char* name, double v) {
 }
 
 TEST(Soak, FaultsNeverCorruptTheHostState) {
-  SoakConfig c;
-  c.seconds = env_or("CATHLAB_SOAK_SECONDS", 60.0);
-  c.fault_interval_s = 4.0;
+  AppSoakConfig c;
+  c.seconds = env_or("CATHLAB_SOAK_SECONDS", 24.0);
+  // 15 rounds whatever the length: a stall, garbage and an unplug (with and without a power
+  // cycle) each come round several times; the wall-clock length only adds more of the same
+  constexpr double kFaultRounds = 15.0;
+  c.fault_interval_s = std::max(0.5, c.seconds / kFaultRounds);
+  c.rss_interval_s = std::max(1.0, c.seconds / 6.0);
 #if defined(__SANITIZE_ADDRESS__)
   c.image_px = 256;  // a 512 px frame under ASan costs a good part of the 67 ms frame period
 #endif
-  const SoakResult r = run_app_soak(c);
+  const AppSoakResult r = run_app_soak(c);
   ASSERT_EQ(r.error, "");
   std::printf("[soak] %.1f s: device %llu frames (%llu dropped, %llu corrupted, %llu unplugs); host %llu frames, "
               "%llu lost in %llu gaps, %llu errors, %llu connects\n",
@@ -77,11 +83,12 @@ TEST(Soak, FaultsNeverCorruptTheHostState) {
 #endif
   EXPECT_LE(r.max_penetration_mm, 0.1);
   // memory: after the first RSS sample (the engine and buffers exist then) it may grow by the
-  // session log (every step and frame, kept for the replay, by design) and no more; 4 MB is
-  // what 16 bytes leaked per rig sample would cost in 60 s at 4 kHz
+  // session log (every step and frame, kept for the replay, by design) and no more than 16
+  // bytes per rig sample would leak (1.5 MB in 24 s at 4 kHz)
   ASSERT_GE(r.rss.size(), 2u);
 #if !defined(__SANITIZE_ADDRESS__)  // ASan's quarantine holds freed memory: RSS grows by design
-  EXPECT_LT(r.rss.back().rss_mb - r.rss[1 < r.rss.size() - 1 ? 1 : 0].rss_mb, 4.0 + r.log_mb);
+  const double leak_bound_mb = 16.0 * c.rate_hz * c.seconds / 1e6;
+  EXPECT_LT(r.rss.back().rss_mb - r.rss[1 < r.rss.size() - 1 ? 1 : 0].rss_mb, leak_bound_mb + r.log_mb);
 #endif
 }
 

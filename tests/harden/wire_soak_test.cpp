@@ -1,7 +1,7 @@
 // fault-injection soak: 10^6 frames, 1 % corrupted, 0.1 % dropped, through a pty and the full
-// link. Zero wrong frames accepted; every gap counted. (CATHLAB_RIG_SOAK_FRAMES overrides the
-// size; `cathlab rig soak --frames N` runs longer soaks.)
-#include "cathlab/rig/soak.hpp"
+// link. Zero wrong frames accepted; every gap counted. (CATHLAB_WIRE_SOAK_FRAMES overrides the
+// size; `cathlab soak --wire --frames N` runs longer soaks.)
+#include "cathlab/soak/wire_soak.hpp"
 
 #include <gtest/gtest.h>
 
@@ -9,14 +9,14 @@
 #include <cstdio>
 #include <cstdlib>
 
-namespace cathlab::rig {
+namespace cathlab::soak {
 namespace {
 
-TEST(Soak, MillionFramesOnePercentCorruptNoWrongFrameEveryGapCounted) {
-  SoakConfig cfg;
+TEST(WireSoak, MillionFramesOnePercentCorruptNoWrongFrameEveryGapCounted) {
+  WireSoakConfig cfg;
   cfg.timeout_s = 60;
-  if (const char* n = std::getenv("CATHLAB_RIG_SOAK_FRAMES")) cfg.frames = std::strtoull(n, nullptr, 10);
-  const SoakResult r = run_soak(cfg);
+  if (const char* n = std::getenv("CATHLAB_WIRE_SOAK_FRAMES")) cfg.frames = std::strtoull(n, nullptr, 10);
+  const WireSoakResult r = run_wire_soak(cfg);
   ASSERT_TRUE(r.completed) << r.error;
   std::printf("soak: %llu frames in %.2f s: %llu dropped, %llu corrupted, %llu accepted, %llu wrong, "
               "%llu missing in %llu runs (%llu collateral), link lost %llu in %llu gaps, %llu errors\n",
@@ -44,4 +44,4 @@ TEST(Soak, MillionFramesOnePercentCorruptNoWrongFrameEveryGapCounted) {
 }
 
 }  // namespace
-}  // namespace cathlab::rig
+}  // namespace cathlab::soak

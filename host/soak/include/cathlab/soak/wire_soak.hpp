@@ -12,9 +12,9 @@
 #include <cstdint>
 #include <string>
 
-namespace cathlab::rig {
+namespace cathlab::soak {
 
-struct SoakConfig {
+struct WireSoakConfig {
   std::uint64_t frames{1000000};
   double drop_probability{0.001};
   double corrupt_probability{0.01};
@@ -23,7 +23,7 @@ struct SoakConfig {
   int timeout_s{120};  // give up (result.completed = false) after this long
 };
 
-struct SoakResult {
+struct WireSoakResult {
   bool completed{false};
   std::string error;
   double seconds{0.0};
@@ -46,6 +46,6 @@ struct SoakResult {
   bool gaps_exact() const { return link_lost == missing && link_gaps == missing_runs; }
 };
 
-SoakResult run_soak(const SoakConfig& cfg);
+WireSoakResult run_wire_soak(const WireSoakConfig& cfg);
 
-}  // namespace cathlab::rig
+}  // namespace cathlab::soak

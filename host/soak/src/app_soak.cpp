@@ -1,4 +1,4 @@
-// soak — see soak.hpp. The session runs on this thread (run_live returns when the driver says
+// app soak — see app_soak.hpp. The session runs on this thread (run_live returns when the driver says
 // so); a driver thread plays the trainee's hands and the faults, as the app's user would, and
 // the session's rig-thread hook checks every host state it applied against the truth.
 //
@@ -7,7 +7,7 @@
 // the steps issued so far, in order (a later sum than the last one matched). Steps are issued
 // only while the link streams; before a fault the driver waits until the host has seen them all,
 // so motion is never lost in an outage and the end state must equal the sum of all steps.
-#include "cathlab/soak/soak.hpp"
+#include "cathlab/soak/app_soak.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -83,8 +83,8 @@ class StepTruth {
 
 }  // namespace
 
-SoakResult run_app_soak(const SoakConfig& cfg) {
-  SoakResult res;
+AppSoakResult run_app_soak(const AppSoakConfig& cfg) {
+  AppSoakResult res;
   try {
     rig::SimRig sim(sim_config(cfg.rate_hz, cfg.seed));
     sim.set_motion(nullptr);
@@ -305,18 +305,10 @@ SoakResult run_app_soak(const SoakConfig& cfg) {
     res.max_penetration_mm = m.max_penetration_mm;
     res.contrast_ml = m.contrast_used_ml;
     res.fluoro_s = m.fluoro_time_s;
-    auto conv = [](const session::Percentiles& p) {
-      Percentiles q;
-      q.p50 = p.p50;
-      q.p99 = p.p99;
-      q.max = p.max;
-      q.n = static_cast<std::size_t>(p.n);
-      return q;
-    };
-    res.step_ms = conv(m.step_ms);
-    res.render_ms = conv(m.render_ms);
-    res.rig_to_pixels_ms = conv(m.latency_ms);
-    res.pedal_ms = conv(m.pedal_ms);
+    res.step_ms = m.step_ms;
+    res.render_ms = m.render_ms;
+    res.rig_to_pixels_ms = m.latency_ms;
+    res.pedal_ms = m.pedal_ms;
     res.pedal_frames_late_max = m.pedal_frames_max;
     res.log_mb = (static_cast<double>(sr.log.steps.capacity() * sizeof(session::StepRecord) +
                                       sr.log.frames.capacity() * sizeof(session::FrameRecord)) +
@@ -384,7 +376,7 @@ UnplugResult run_unplug_cycles(const UnplugConfig& cfg) {
   } catch (const std::exception& e) {
     res.error = e.what();
   }
-  res.reconnect_ms = percentiles(std::move(reconnect));
+  res.reconnect_ms = stats::percentiles(std::move(reconnect));
   return res;
 }
 

@@ -19,9 +19,11 @@
 #include <string>
 #include <vector>
 
+#include "cathlab/stats/percentiles.hpp"
+
 namespace cathlab::soak {
 
-struct SoakConfig {
+struct AppSoakConfig {
   double seconds = 60.0;
   std::uint32_t rate_hz = 4000;
   double loop_hz = 60.0;             // the trainee's hands: rig steps issued per second
@@ -38,17 +40,14 @@ struct SoakConfig {
   double rss_interval_s = 10.0;      // RSS sample spacing
 };
 
-struct Percentiles {
-  double p50 = 0, p99 = 0, max = 0;
-  std::size_t n = 0;
-};
+using stats::Percentiles;
 
 struct RssSample {
   double t_s;
   double rss_mb;
 };
 
-struct SoakResult {
+struct AppSoakResult {
   std::string error;                 // non-empty: the run could not start or a check failed
   double seconds = 0;
   std::uint64_t device_frames = 0, sent = 0, dropped = 0, corrupted = 0, unplugs = 0, stalls = 0;
@@ -75,7 +74,7 @@ struct SoakResult {
   double log_mb = 0;                 // the in-memory session log at the end (grows by design)
 };
 
-SoakResult run_app_soak(const SoakConfig& cfg);
+AppSoakResult run_app_soak(const AppSoakConfig& cfg);
 
 struct UnplugConfig {
   int cycles = 100;
@@ -95,7 +94,6 @@ struct UnplugResult {
 
 UnplugResult run_unplug_cycles(const UnplugConfig& cfg);
 
-Percentiles percentiles(std::vector<double> v);
 double rss_mb();  // this process's resident set [MB] (/proc/self/status VmRSS)
 
 }  // namespace cathlab::soak

@@ -1,0 +1,1 @@
+cathlab_test(stats_tests percentiles_test.cpp LIBS cathlab_stats LABELS shared)
