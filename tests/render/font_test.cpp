@@ -75,5 +75,28 @@ TEST(Hud, WarningTurnsTheForceLineRed) {
   EXPECT_GT(count_red(b), 50);
 }
 
+TEST(Hud, ARigFaultIsARedLineAboveTheLinkStatus) {
+  Image a, b;
+  a.resize(512, 512);
+  b.resize(512, 512);
+  HudState h;
+  h.link = LinkStatus::kConnected;
+  draw_hud(a, h);
+  h.rig_fault = "RIG FAULT ENC ERR";
+  draw_hud(b, h);
+  // red pixels in the bottom-right block only with the fault line
+  auto count_red = [](const Image& img) {
+    int n = 0;
+    for (int y = 420; y < 512; ++y)
+      for (int x = 256; x < 512; ++x) {
+        const auto* p = img.pixel(x, y);
+        n += (p[0] == 255 && p[1] == 60) ? 1 : 0;
+      }
+    return n;
+  };
+  EXPECT_EQ(count_red(a), 0);
+  EXPECT_GT(count_red(b), 50);
+}
+
 }  // namespace
 }  // namespace cathlab::render

@@ -24,6 +24,19 @@ TEST(StatusText, EveryDefinedBitHasItsOwnWords) {
   EXPECT_EQ(status_bit_text(cathlab_rig_StatusBit_STATUS_TX_DROPPED << 1), nullptr);
 }
 
+TEST(StatusText, HudCodesAreShortAndDistinct) {
+  EXPECT_EQ(status_hud_text(0), "");
+  std::set<std::string> seen;
+  for (std::uint32_t bit = 1; bit <= cathlab_rig_StatusBit_STATUS_TX_DROPPED; bit <<= 1) {
+    const std::string c = status_bit_code(bit);
+    EXPECT_NE(c, "?");
+    EXPECT_LE(c.size(), 8u) << c;
+    EXPECT_TRUE(seen.insert(c).second) << c;
+  }
+  EXPECT_EQ(status_hud_text(cathlab_rig_StatusBit_STATUS_ENCODER_ERROR | cathlab_rig_StatusBit_STATUS_COMMAND_REJECTED),
+            "RIG FAULT ENC ERR CMD REJ");
+}
+
 TEST(StatusText, SeveralBitsAndAnUnknownOneAreAllNamed) {
   const std::string s = describe_status(cathlab_rig_StatusBit_STATUS_COMMAND_REJECTED |
                                         cathlab_rig_StatusBit_STATUS_ENCODER_ERROR | 0x100u);

@@ -38,6 +38,7 @@ SessionLog sample_log() {
   f.carm.lao_rad = 0.5235987755982988;
   f.carm.isocentre_m = {0.01, -0.02, 0.3 / 7};
   f.link = render::LinkStatus::kStale;
+  f.rig_status = 0x14;  // command rejected + sample overrun
   log.frames.push_back(f);
   log.trajectory_hash = 0x0123456789abcdefull;
   return log;
@@ -61,6 +62,7 @@ TEST(SessionLog, RoundTripIsBitExact) {
   EXPECT_EQ(b.frames[0].carm, a.frames[0].carm);
   EXPECT_EQ(b.frames[0].t_s, a.frames[0].t_s);
   EXPECT_EQ(b.frames[0].link, render::LinkStatus::kStale);
+  EXPECT_EQ(b.frames[0].rig_status, 0x14u);
   EXPECT_EQ(b.catheters, a.catheters);
   EXPECT_EQ(b.trajectory_hash, a.trajectory_hash);
   EXPECT_EQ(b.wall_friction, 0.0);
@@ -128,6 +130,14 @@ void expect_error(const std::string& text, const std::string& needle) {
   }
 }
 
+TEST(SessionLog, AFrameLineWithoutTheRigStatusReadsAsNone) {
+  const SessionLog log = parse_log("cathlab-session-log 1\nscene builtin:y_tube\ncatheters straight\n"
+                                   "s 0 0 0 0 0 0 0 0 0 0\nf 0 0 0 1 0 0 0 0 0.25 0 0 0 1\ntrajectory 0\n",
+                                   "t.log", false);
+  ASSERT_EQ(log.frames.size(), 1u);
+  EXPECT_EQ(log.frames[0].rig_status, 0u);
+}
+
 TEST(SessionLog, BadInputNamesLineAndField) {
   const std::string head = "cathlab-session-log 1\nscene builtin:y_tube\ncatheters straight\n";
   expect_error("hello\n", "t.log:1: not a cathlab session log");
@@ -141,6 +151,8 @@ TEST(SessionLog, BadInputNamesLineAndField) {
   expect_error(head + "f 0 0 3 1 0 0 0 0 0.25 0 0 0 1\ntrajectory 0\n", "refers to a step not in the log");
   expect_error(head, "no 'trajectory' line");
   expect_error(head + "friction -0.1\ntrajectory 0\n", "field 'wall_friction' must be >= 0");
+  expect_error(head + "s 0 0 0 0 0 0 0 0 0 0\nf 0 0 0 1 0 0 0 0 0.25 0 0 0 1 -3\ntrajectory 0\n",
+               "field 'rig_status' out of range");
   expect_error(head + "friction x\ntrajectory 0\n", "field 'wall_friction' is not a finite number");
 }
 

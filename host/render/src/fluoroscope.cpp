@@ -325,6 +325,7 @@ const Image& Fluoroscope::render(const FrameInput& in) {
     h.tip_wall_force_n = in.tip_wall_force_n;
     h.tip_force_warning_n = params_.tip_force_warning_n;
     h.link = in.link;
+    h.rig_fault = in.rig_fault;
     h.live = in.fluoro_pedal;
     h.roadmap = stats_.roadmap_shown && in.fluoro_pedal;
     h.injecting = stats_.injecting;

@@ -60,6 +60,7 @@ void draw_hud(Image& img, const HudState& h) {
   // bottom right: state and rig link
   right(img.height - margin - 2 * line + 4 * scale, h.live ? (h.roadmap ? "FLUORO ROADMAP" : "FLUORO") : "LIH",
         h.live ? amber : text);
+  if (!h.rig_fault.empty()) right(img.height - margin - 3 * line + 4 * scale, h.rig_fault.c_str(), red);
   std::snprintf(buf, sizeof buf, "RIG %s", to_string(h.link));
   const bool link_ok = h.link == LinkStatus::kConnected || h.link == LinkStatus::kSimulated;
   right(img.height - margin - line + 4 * scale, buf, link_ok ? green : red);

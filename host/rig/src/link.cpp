@@ -82,6 +82,16 @@ void validate(const LinkConfig& c) {
   need(c.realtime_priority >= 0 && c.realtime_priority <= 99, "realtime_priority", "must be in [0, 99]");
 }
 
+LinkConfig flood_link_config(const std::string& pty_path) {
+  LinkConfig lc;
+  lc.open = [pty_path] { return std::make_unique<PosixPort>(pty_path); };
+  lc.rate_hz = 0;
+  lc.ping_interval_ms = 0;
+  lc.stall_timeout_ms = 1000;
+  lc.stall_reconnect_ms = 60000;
+  return lc;
+}
+
 const char* link_state_name(LinkState s) {
   switch (s) {
     case LinkState::kStopped: return "stopped";
@@ -105,13 +115,11 @@ Link::Link(LinkConfig config) : cfg_(std::move(config)), queue_((validate(cfg_),
 Link::~Link() { stop(); }
 
 void Link::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { run(); });
+  worker_.start([this] { run(); });
 }
 
 void Link::stop() {
-  running_.store(false);
-  if (thread_.joinable()) thread_.join();
+  worker_.stop();
   set_state(LinkState::kStopped);
   publish(nullptr);
 }
@@ -170,10 +178,10 @@ void Link::publish(Connection* c) {
 
 bool Link::sleep_while_running(int ms) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
-  while (running_.load() && std::chrono::steady_clock::now() < until) {
+  while (worker_.running() && std::chrono::steady_clock::now() < until) {
     std::this_thread::sleep_for(std::chrono::milliseconds(std::min(ms, 5)));
   }
-  return running_.load();
+  return worker_.running();
 }
 
 bool Link::write_command(BytePort& port, const wire::HostCommand& cmd) {
@@ -210,7 +218,7 @@ void Link::run() {
     acc_.realtime = pthread_setschedparam(pthread_self(), SCHED_FIFO, &sp) == 0;
     if (!acc_.realtime) set_error("SCHED_FIFO refused for the reader (no rtprio rights): running at normal priority");
   }
-  while (running_.load()) {
+  while (worker_.running()) {
     set_state(LinkState::kConnecting);
     publish(nullptr);
     std::unique_ptr<BytePort> port;
@@ -236,7 +244,7 @@ void Link::run() {
     }
     publish(conn.get());
     port.reset();
-    if (!running_.load()) break;
+    if (!worker_.running()) break;
     if (state() == LinkState::kIncompatible) {
       publish(nullptr);
       sleep_while_running(cfg_.incompatible_retry_ms);
@@ -262,10 +270,10 @@ bool Link::handshake(BytePort& port, Connection& c) {
     ++acc_.disconnects;
     return false;
   }
-  for (int attempt = 0; attempt < cfg_.handshake_attempts && running_.load(); ++attempt) {
+  for (int attempt = 0; attempt < cfg_.handshake_attempts && worker_.running(); ++attempt) {
     if (!write_command(port, command_of(cathlab_rig_HostCommand_request_info_tag))) return false;
     const std::int64_t deadline = now_ns() + std::int64_t{cfg_.handshake_timeout_ms} * 1000000;
-    while (running_.load() && now_ns() < deadline) {
+    while (worker_.running() && now_ns() < deadline) {
       const IoResult r = port.read(buf, sizeof buf, cfg_.read_timeout_ms);
       if (r.status == IoStatus::kClosed || r.status == IoStatus::kError) {
         set_error(port.name() + ": " + port.last_error() + " during handshake");
@@ -321,7 +329,7 @@ bool Link::handshake(BytePort& port, Connection& c) {
       }
     }
   }
-  if (running_.load()) {
+  if (worker_.running()) {
     ++acc_.handshake_failures;
     set_error("no DeviceInfo from " + port.name() + " after " + std::to_string(cfg_.handshake_attempts) +
               " request_info attempts of " + std::to_string(cfg_.handshake_timeout_ms) + " ms");
@@ -429,7 +437,7 @@ void Link::stream(BytePort& port, Connection& c) {
   c.pending.clear();
   const std::int64_t stall_cfg_ns = std::int64_t{cfg_.stall_timeout_ms} * 1000000;
   const std::int64_t stall_reconnect_cfg_ns = std::int64_t{cfg_.stall_reconnect_ms} * 1000000;
-  while (running_.load()) {
+  while (worker_.running()) {
     if (!flush_outbox(port)) {
       ++acc_.disconnects;
       return;

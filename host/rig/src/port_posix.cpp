@@ -37,7 +37,7 @@ std::string errno_text(const char* what) { return std::string(what) + ": " + std
 
 }  // namespace
 
-PosixPort::PosixPort(const std::string& path, int baud) : path_(path) {
+PosixPort::PosixPort(const std::string& path, int baud) : NamedPort(path) {
   const speed_t speed = baud_constant(baud);
   if (speed == B0) throw PortError(path + ": unsupported baud rate " + std::to_string(baud));
   fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);

@@ -25,7 +25,7 @@ const char* bridge_of(int vid, int pid) {
 
 }  // namespace
 
-SerialPort::SerialPort(const std::string& name, int baud) : name_(name) {
+SerialPort::SerialPort(const std::string& name, int baud) : NamedPort(name) {
   sp_port* p = nullptr;
   if (sp_get_port_by_name(name.c_str(), &p) != SP_OK) throw PortError(name + ": " + sp_error_text());
   if (sp_open(p, SP_MODE_READ_WRITE) != SP_OK) {

@@ -129,13 +129,11 @@ void SimRig::open_pty() {
 }
 
 void SimRig::start() {
-  if (running_.exchange(true)) return;
-  thread_ = std::thread([this] { run(); });
+  worker_.start([this] { run(); });
 }
 
 void SimRig::stop() {
-  running_.store(false);
-  if (thread_.joinable()) thread_.join();
+  worker_.stop();
 }
 
 std::string SimRig::port_path() const {
@@ -295,7 +293,7 @@ void SimRig::frame_out(const wire::RigFrame& f, std::uint8_t* buf, std::size_t n
 void SimRig::run() {
   const std::int64_t t0 = steady_us() - static_cast<std::int64_t>(now_us_);  // board time goes on from boot
   std::uint8_t rx[512];
-  while (running_.load()) {
+  while (worker_.running()) {
     const TimeUs now = static_cast<TimeUs>(steady_us() - t0);
     {
       std::lock_guard<std::mutex> lock(mutex_);

@@ -18,6 +18,27 @@ const char* status_bit_text(std::uint32_t bit) {
   }
 }
 
+const char* status_bit_code(std::uint32_t bit) {
+  switch (bit) {
+    case cathlab_rig_StatusBit_STATUS_ENCODER_ERROR: return "ENC ERR";
+    case cathlab_rig_StatusBit_STATUS_UART_OVERRUN: return "UART OVR";
+    case cathlab_rig_StatusBit_STATUS_COMMAND_REJECTED: return "CMD REJ";
+    case cathlab_rig_StatusBit_STATUS_WATCHDOG_RESET: return "WDOG RST";
+    case cathlab_rig_StatusBit_STATUS_SAMPLE_OVERRUN: return "SMP OVR";
+    case cathlab_rig_StatusBit_STATUS_TX_DROPPED: return "TX DROP";
+    default: return "?";
+  }
+}
+
+std::string status_hud_text(std::uint32_t status) {
+  if (status == 0) return "";
+  std::string out = "RIG FAULT";
+  for (std::uint32_t bit = 1; bit != 0; bit <<= 1) {
+    if ((status & bit) != 0) out += std::string(" ") + status_bit_code(bit);
+  }
+  return out;
+}
+
 std::string describe_status(std::uint32_t status) {
   if (status == 0) return "ok";
   std::string out;

@@ -35,10 +35,10 @@ bool put_step(std::FILE* f, const StepRecord& s) {
                       s.tip_W.z()) > 0;
 }
 bool put_frame(std::FILE* f, const FrameRecord& r) {
-  return std::fprintf(f, "f %" PRId64 " %a %" PRId64 " %d %d %d %a %a %a %a %a %a %d\n", r.frame, r.t_s, r.step,
+  return std::fprintf(f, "f %" PRId64 " %a %" PRId64 " %d %d %d %a %a %a %a %a %a %d %u\n", r.frame, r.t_s, r.step,
                       r.fluoro ? 1 : 0, r.inject ? 1 : 0, r.roadmap ? 1 : 0, r.carm.lao_rad, r.carm.cranial_rad,
                       r.carm.field_m, r.carm.isocentre_m.x(), r.carm.isocentre_m.y(), r.carm.isocentre_m.z(),
-                      static_cast<int>(r.link)) > 0;
+                      static_cast<int>(r.link), r.rig_status) > 0;
 }
 bool put_trajectory(std::FILE* f, std::uint64_t hash) {
   return std::fprintf(f, "trajectory %016" PRIx64 "\n", hash) > 0;
@@ -190,6 +190,11 @@ SessionLog parse_log(const std::string& text_in, const std::string& origin, bool
       const long long link = f.i(13, "link");
       if (link < 0 || link > static_cast<int>(render::LinkStatus::kLost)) throw std::runtime_error(f.where + ": field 'link' out of range");
       r.link = static_cast<render::LinkStatus>(link);
+      if (f.v.size() > 14) {
+        const long long st = f.i(14, "rig_status");
+        if (st < 0 || st > 0xffffffffLL) throw std::runtime_error(f.where + ": field 'rig_status' out of range");
+        r.rig_status = static_cast<std::uint32_t>(st);
+      }
       if (r.step >= static_cast<std::int64_t>(log.steps.size()))
         throw std::runtime_error(f.where + ": field 'step' refers to a step not in the log");
       log.frames.push_back(r);

@@ -54,6 +54,7 @@ struct Snapshot {
 struct RigInputs {
   double insertion_m = 0.0, twist_rad = 0.0;  // tracker state (held while the link is down)
   std::uint32_t inputs = 0;          // pedal levels as they count (0 unless the link streams)
+  std::uint32_t status = 0;          // the device's sticky status bits of the newest sample
   std::uint32_t seq = 0;
   std::int64_t arrival_ns = 0;       // newest sample applied
   std::int64_t edge_arrival_ns = 0;  // the sample (or link change) at which `inputs` last changed
@@ -232,6 +233,7 @@ class Viewer {
     in.inserted_length_m = inserted_m;
     in.tip_wall_force_n = force_n;
     in.link = r.link;
+    in.rig_fault = rig::status_hud_text(r.rig_status);
     const auto t0 = Clock::now();
     fluoro_.render(in);
     const double ms = ms_since(t0);
@@ -493,6 +495,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
         const std::uint32_t bits = pedals_live(st) ? rs.inputs : 0u;
         if (bits != in.inputs) in.edge_arrival_ns = n > 0 ? in.arrival_ns : rig::Link::now_ns();
         in.inputs = bits;
+        in.status = rs.status;
         in.insertion_m = rs.insertion.value * 1e-3;
         in.twist_rad = rs.twist.value;
         in.samples += n;
@@ -615,6 +618,7 @@ SessionResult run_live(const SessionConfig& cfg, rig::Link& link, const rig::Cal
     const rig::LinkState ls = link.state();
     const std::uint32_t bits = pedals_live(ls) ? ri.inputs : 0u;
     FrameRecord fr = viewer.record(k, t_s, snap.step, bits, hud_link(ls, cfg.simulated_rig));
+    fr.rig_status = pedals_live(ls) ? ri.status : 0u;
     if (ri.edge_arrival_ns > last_edge) {
       // a pedal change: how long since its sample, and how many frames began after it without it
       tally.pedal_ms.push_back(static_cast<double>(read_ns - ri.edge_arrival_ns) * 1e-6);

@@ -136,13 +136,7 @@ WireSoakResult run_wire_soak(const WireSoakConfig& cfg) {
     sender_done.store(true);
   });
 
-  LinkConfig lc;
-  const std::string path = pty.slave_path();
-  lc.open = [path] { return std::make_unique<PosixPort>(path); };
-  lc.rate_hz = 0;
-  lc.ping_interval_ms = 0;
-  lc.stall_timeout_ms = 1000;
-  lc.stall_reconnect_ms = 60000;
+  LinkConfig lc = flood_link_config(pty.slave_path());
   lc.queue_capacity = 1u << 16;
   Link link(lc);
 

@@ -51,13 +51,7 @@ double percentile(const std::vector<double>& v, double p) { return cathlab::stat
 void BM_LinkLatency(benchmark::State& state) {
   const bool paced = state.range(0) != 0;
   Pty pty;
-  LinkConfig lc;
-  const std::string path = pty.slave_path();
-  lc.open = [path] { return std::make_unique<PosixPort>(path); };
-  lc.rate_hz = 0;
-  lc.ping_interval_ms = 0;
-  lc.stall_timeout_ms = 1000;
-  lc.stall_reconnect_ms = 60000;
+  LinkConfig lc = flood_link_config(pty.slave_path());
   lc.realtime_priority = 10;  // taken if this user has rtprio rights; the counter says
   Link link(lc);
   std::thread hs([&] { serve_handshake(pty); });

@@ -30,6 +30,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "cathlab/render/anatomy.hpp"
@@ -77,6 +78,7 @@ struct FrameInput {
   double inserted_length_m = 0.0;
   double tip_wall_force_n = 0.0;
   LinkStatus link = LinkStatus::kNone;
+  std::string rig_fault;  // HUD line for the rig's fault report; "" = none
 };
 
 struct FrameStats {

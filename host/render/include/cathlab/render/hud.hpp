@@ -2,6 +2,8 @@
 // circular field with the bitmap font.
 #pragma once
 
+#include <string>
+
 #include "cathlab/render/image.hpp"
 
 namespace cathlab::render {
@@ -17,6 +19,7 @@ struct HudState {
   double tip_wall_force_n = 0.0;
   double tip_force_warning_n = 0.5;  // warning threshold [N]
   LinkStatus link = LinkStatus::kNone;
+  std::string rig_fault;  // the rig's own fault report (e.g. "RIG FAULT ENC ERR"); "" = none
   bool live = false;      // fluoro pedal pressed (else last image hold)
   bool roadmap = false;   // subtracted roadmap shown
   bool injecting = false;

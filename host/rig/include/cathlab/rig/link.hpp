@@ -33,6 +33,7 @@
 #include <vector>
 
 #include "cathlab/rig/port.hpp"
+#include "cathlab/rig/worker.hpp"
 #include "cathlab/rig/spsc_queue.hpp"
 #include "cathlab/units.hpp"
 #include "cathlab/wire/codec.hpp"
@@ -77,6 +78,10 @@ struct LinkConfig {
 };
 // throws std::invalid_argument naming the field
 void validate(const LinkConfig& c);
+
+// a link to a pty that a test or benchmark floods with frames: the device's rate kept, no pings,
+// stalled only after 1 s, and no reconnect for a minute (a reconnect flushes bytes in flight)
+LinkConfig flood_link_config(const std::string& pty_path);
 
 enum class LinkState : std::uint8_t { kStopped, kConnecting, kHandshake, kStreaming, kStalled, kDown, kIncompatible };
 const char* link_state_name(LinkState s);
@@ -151,8 +156,7 @@ class Link {
 
   LinkConfig cfg_;
   SpscQueue<RigSample> queue_;
-  std::thread thread_;
-  std::atomic<bool> running_{false};
+  Worker worker_;
   std::atomic<LinkState> state_{LinkState::kStopped};
 
   // reader-owned totals, published to shared_ under mutex_

@@ -18,6 +18,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cathlab/rig/box.hpp"
@@ -61,42 +62,45 @@ using PortOpener = std::function<std::unique_ptr<BytePort>()>;
 // the F411 board's USART1 rate (box.hpp): a box built from this repository needs no --baud
 constexpr int kDefaultBaud = box::kBaud;
 
+// what both system ports keep: the name they were opened by and the reason of their last failure;
+// not copyable (each owns an open device)
+class NamedPort : public BytePort {
+ public:
+  NamedPort(const NamedPort&) = delete;
+  NamedPort& operator=(const NamedPort&) = delete;
+  std::string name() const override { return name_; }
+  std::string last_error() const override { return error_; }
+
+ protected:
+  explicit NamedPort(std::string name) : name_(std::move(name)) {}
+  std::string name_;
+  std::string error_;
+};
+
 // POSIX tty / pty, raw 8N1
-class PosixPort final : public BytePort {
+class PosixPort final : public NamedPort {
  public:
   explicit PosixPort(const std::string& path, int baud = kDefaultBaud);
   ~PosixPort() override;
-  PosixPort(const PosixPort&) = delete;
-  PosixPort& operator=(const PosixPort&) = delete;
   IoResult read(std::uint8_t* buf, std::size_t cap, int timeout_ms) override;
   IoResult write(const std::uint8_t* data, std::size_t n, int timeout_ms) override;
   void flush_input() override;
-  std::string name() const override { return path_; }
-  std::string last_error() const override { return error_; }
   int fd() const { return fd_; }
 
  private:
-  std::string path_;
-  std::string error_;
   int fd_{-1};
 };
 
 // libserialport, raw 8N1 without flow control
-class SerialPort final : public BytePort {
+class SerialPort final : public NamedPort {
  public:
   explicit SerialPort(const std::string& name, int baud = kDefaultBaud);
   ~SerialPort() override;
-  SerialPort(const SerialPort&) = delete;
-  SerialPort& operator=(const SerialPort&) = delete;
   IoResult read(std::uint8_t* buf, std::size_t cap, int timeout_ms) override;
   IoResult write(const std::uint8_t* data, std::size_t n, int timeout_ms) override;
   void flush_input() override;
-  std::string name() const override { return name_; }
-  std::string last_error() const override { return error_; }
 
  private:
-  std::string name_;
-  std::string error_;
   void* port_{nullptr};  // struct sp_port*
 };
 

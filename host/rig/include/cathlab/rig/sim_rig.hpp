@@ -29,6 +29,7 @@
 
 #include "cathlab/rig/motion.hpp"
 #include "cathlab/rig/pty.hpp"
+#include "cathlab/rig/worker.hpp"
 #include "cathlab/units.hpp"
 #include "cathlab/wire/codec.hpp"
 #include "cathlab/wire/protocol_version.hpp"
@@ -167,8 +168,7 @@ class SimRig {
   std::uint64_t commands_before_{0};           // commands of earlier power cycles
   std::unique_ptr<Pty> pty_;
   std::unique_ptr<Pty> unplugged_pty_;  // hung up, kept until the replug so its number is not reused
-  std::thread thread_;
-  std::atomic<bool> running_{false};
+  Worker worker_;
   std::atomic<bool> unplugged_{false};
   std::vector<std::uint8_t> tx_;
   std::mt19937_64 rng_;

@@ -5,7 +5,8 @@
 //   catheters angled cobra            (the catheter list; index 0 is the start)
 //   image 512 512 15                  (width, height, frame rate)
 //   s <step> <catheter> <reset> <target_inserted_m> <target_twist_rad> <inputs> <rig_seq> <tip x y z>
-//   f <frame> <t_s> <step> <fluoro> <inject> <roadmap> <lao> <cranial> <field> <iso x y z> <link>
+//   f <frame> <t_s> <step> <fluoro> <inject> <roadmap> <lao> <cranial> <field> <iso x y z> <link> [<rig_status>]
+//                                     (rig_status: StatusBit flags; absent = 0, as in logs without it)
 //   trajectory <fnv1a hex>
 //
 // A live run streams the log as it goes (LogJournal: "s" and "f" lines interleaved, every
@@ -54,6 +55,7 @@ struct FrameRecord {
   bool fluoro = false, inject = false, roadmap = false;
   render::CArmPose carm;
   render::LinkStatus link = render::LinkStatus::kNone;
+  std::uint32_t rig_status = 0;  // the device's sticky status bits the frame's HUD showed
 };
 
 struct SessionLog {
