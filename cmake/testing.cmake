@@ -8,6 +8,7 @@ function(cathlab_test name)
   cmake_parse_arguments(T "" "" "LIBS;LABELS;ONE_PROCESS" ${ARGN})
   add_executable(${name} ${T_UNPARSED_ARGUMENTS})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gtest_main)
+  cathlab_warnings(${name})
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tests)
   target_compile_definitions(${name} PRIVATE CATHLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              CATHLAB_REFERENCE_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -93,7 +93,9 @@ TEST(Engine, InsertionNodeOnTheAccessPointWithItsElementCutToTheBody) {
       EXPECT_EQ(st.rodm.elem[f].length, m.rod.elem[f].length) << what << k;
     }
     for (int e = 0; e < m.rod.nelem(); ++e)
-      if (e != st.cut_elem) ASSERT_EQ(st.rodm.elem[e].length, m.rod.elem[e].length) << what << k << " element " << e;
+      if (e != st.cut_elem) {
+        ASSERT_EQ(st.rodm.elem[e].length, m.rod.elem[e].length) << what << k << " element " << e;
+      }
     EXPECT_TRUE(rod::element_constants_match(st.rodm, 0, st.rodm.nelem())) << what << k;  // the kernels' copy
     EXPECT_LT(st.rod.elastic_energy, 1e-18) << what << k;  // [J]
     EXPECT_NEAR(eng.report().tip_W.z(), sc->access.p_W.z() + eng.inserted_m(), 1e-9) << what << k;
@@ -237,7 +239,9 @@ TEST(Model, HeadStaysFine) {
   for (int e = 0; e < nn - 1; ++e) {
     const double from_tip = 1.0 - m->u_node[e + 1];
     const double l = m->u_node[e + 1] - m->u_node[e];
-    if (from_tip < 0.05 - 1e-9) EXPECT_LE(l, 1e-3 + 1e-12);
+    if (from_tip < 0.05 - 1e-9) {
+      EXPECT_LE(l, 1e-3 + 1e-12);
+    }
     EXPECT_LE(l, 1.5 * 10e-3);
   }
   EXPECT_LT(nn, 200);

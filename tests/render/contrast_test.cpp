@@ -18,7 +18,9 @@ TEST(Contrast, InjectionInTrunkFillsOnlyDownstreamOfTheTip) {
   ct.update(1.0);
   const auto& trunk = a.vessels[0];
   for (int i = 0; i < static_cast<int>(trunk.centreline_m.size()); ++i) {
-    if (trunk.centreline_m[i].z() < -0.03 - 1e-9) EXPECT_EQ(ct.concentration(0, i), 0.0) << "upstream trunk " << i;
+    if (trunk.centreline_m[i].z() < -0.03 - 1e-9) {
+      EXPECT_EQ(ct.concentration(0, i), 0.0) << "upstream trunk " << i;
+    }
     else EXPECT_GT(ct.concentration(0, i), 0.0) << "downstream trunk " << i;
   }
   for (int v : {1, 2}) {
@@ -45,7 +47,9 @@ TEST(Contrast, FastBolusRefluxesUpstreamAndFillsBranchesThere) {
   for (int i = 0; i < static_cast<int>(trunk.centreline_m.size()); ++i) {
     const double z = trunk.centreline_m[i].z();
     if (std::abs(z + 0.045) < 1e-6) continue;  // the sample at the reflux's end: either is right
-    if (z > -0.045) EXPECT_GT(ct.concentration(0, i), 0.0) << "trunk within the reflux, z " << z;
+    if (z > -0.045) {
+      EXPECT_GT(ct.concentration(0, i), 0.0) << "trunk within the reflux, z " << z;
+    }
     else EXPECT_EQ(ct.concentration(0, i), 0.0) << "trunk below the reflux, z " << z;
   }
   for (int i = 0; i < 9; ++i) EXPECT_GT(ct.concentration(3, i), 0.0) << "side branch " << i;

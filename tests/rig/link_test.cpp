@@ -511,7 +511,7 @@ TEST(RigInput, UsesAFileOfAnotherBoxOnlyWhenForcedAndSaysSo) {
     const std::int64_t at = in.state().insertion_counts;
     sim.step(1000, 0, 10);
     ASSERT_TRUE(wait_until([&] { return in.update().insertion_counts == at + 1000; }));
-    const double mm = in.state().insertion.value - (force ? -0.01 : std::numbers::pi * 20.0 / 4096.0) * at;
+    const double mm = in.state().insertion.value - (force ? -0.01 : std::numbers::pi * 20.0 / 4096.0) * static_cast<double>(at);
     // refused: the box's own nominal scale; forced: the file's
     EXPECT_NEAR(mm, force ? -10.0 : 1000 * std::numbers::pi * 20.0 / 4096.0, 1e-9) << force;
     EXPECT_NE(in.calibration_warning().find("12345678"), std::string::npos) << in.calibration_warning();

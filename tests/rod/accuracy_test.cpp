@@ -57,14 +57,18 @@ TEST(Accuracy, TipForceElastica) {
         const TipResult t = tip_force(v, 8 << j, k);
         ASSERT_TRUE(t.converged) << variant_name(v) << " k=" << k;
         e[j] = (t.tip - exact).norm();
-        if (j == 2) EXPECT_NEAR(-t.rot_z, r[3], 20.0 * e[j] + 1e-6) << "tip rotation";
+        if (j == 2) {
+          EXPECT_NEAR(-t.rot_z, r[3], 20.0 * e[j] + 1e-6) << "tip rotation";
+        }
       }
       const double p = order(e[1], e[2]);
       std::printf("tip force: %-8s %4.0f | %.3e %.3e %.3e | %.2f\n", variant_name(v), k, e[0], e[1], e[2], p);
       // all three variants with eq. 16's coupled stiffness converge at second order here
       EXPECT_GT(p, 1.8) << variant_name(v) << " k=" << k;
       EXPECT_LT(p, 2.3) << variant_name(v) << " k=" << k;
-      if (v == Variant::midpoint) EXPECT_LT(e[2], 1e-3) << "k=" << k;  // the bar, L = 1
+      if (v == Variant::midpoint) {
+        EXPECT_LT(e[2], 1e-3) << "k=" << k;  // the bar for the best variant, L = 1
+      }
     }
   }
 }
@@ -234,7 +238,9 @@ TEST(Accuracy, EulerColumnPostBuckledPoint) {
     }
     std::printf("postbuckl: %-8s 100deg | err(16) %.3e err(32) %.3e | %.2f\n", variant_name(v), e[0], e[1],
                 order(e[0], e[1]));
-    if (v == Variant::midpoint) EXPECT_LT(e[1], 1e-3);  // the bar, for the best variant
+    if (v == Variant::midpoint) {
+      EXPECT_LT(e[1], 1e-3);  // the bar for the best variant
+    }
     EXPECT_GT(order(e[0], e[1]), 1.7);
   }
 }

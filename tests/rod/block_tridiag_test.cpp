@@ -125,7 +125,9 @@ TEST(BlockTridiag, LdltMatchesDenseCholeskyOnLongChains) {
     const double be_llt = (dense * xd - bd).cwiseAbs().maxCoeff() / (kn * xd.cwiseAbs().maxCoeff());
     EXPECT_LT(be_ldlt, 1e-14) << "spread " << spread << " " << kern;
     EXPECT_LT(be_llt, 1e-14) << "spread " << spread;
-    if (spread == 1.0) EXPECT_LT((xv - xd).norm(), 1e-12 * xd.norm()) << kern;
+    if (spread == 1.0) {
+      EXPECT_LT((xv - xd).norm(), 1e-12 * xd.norm()) << kern;
+    }
     std::printf("%s spread %g: backward error ldlt %.2e llt %.2e, |x - x_llt| / |x| %.2e\n", kern, spread, be_ldlt,
                 be_llt, (xv - xd).norm() / xd.norm());
   }
@@ -219,7 +221,9 @@ TEST(BlockTridiag, PartitionedOrderAllLayoutsAndIndefiniteAnywhere) {
       }
     }
   }
-  if (can_partition) EXPECT_GT(partitioned, 0);
+  if (can_partition) {
+    EXPECT_GT(partitioned, 0);
+  }
   set_element_kernel(before.c_str());
 }
 
@@ -306,7 +310,9 @@ TEST(BlockTridiag, FactorSolveMatchesFactorThenSolve) {
   }
   std::printf("factor_solve vs factor + solve: largest relative difference %.2e (%d partitioned cases)\n", worst,
               partitioned);
-  if (set_element_kernel("avx2")) EXPECT_GT(partitioned, 0);
+  if (set_element_kernel("avx2")) {
+    EXPECT_GT(partitioned, 0);
+  }
   set_element_kernel(before.c_str());
 }
 

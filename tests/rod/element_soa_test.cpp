@@ -202,7 +202,7 @@ TEST_P(Packed, NonFiniteInputIsReported) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, Packed, ::testing::Values(Variant::paper, Variant::midpoint),
-                         [](const auto& info) { return std::string(variant_name(info.param)); });
+                         [](const auto& v) { return std::string(variant_name(v.param)); });
 
 TEST(PackedSelect, UnknownOrUnavailableKernelRefused) {
   const std::string before = element_kernel();

@@ -106,7 +106,7 @@ TEST_P(ElementFD, RigidMotionIsStrainFree) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Variants, ElementFD, ::testing::Values(Variant::paper, Variant::leftlog, Variant::midpoint),
-                         [](const auto& info) { return std::string(variant_name(info.param)); });
+                         [](const auto& v) { return std::string(variant_name(v.param)); });
 
 // a smooth non-quadratic test potential: P = a/4 |x - c|^4 + b (x . n) r
 struct QuarticPotential : ExternalPotential {
