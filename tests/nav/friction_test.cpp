@@ -187,12 +187,9 @@ void check_consistency(double slip_m) {
   }
   d.potential = &wall;
   d.gauss_points = e.model().settings.gauss_points;
-  const int ng = std::clamp(d.gauss_points, 1, 4);
   auto energy = [&](rod::RodData& dd) {
-    wall.begin_passes(dd.first, ng);
     return rod::assemble(st.rodm, dd, 1.0, false);
   };
-  wall.begin_passes(d.first, ng);
   rod::assemble(st.rodm, d, 1.0, true);
   const std::vector<rod::Vec6> g0 = d.grad;
   const rod::BlockTridiag h0 = d.hess;
@@ -209,9 +206,7 @@ void check_consistency(double slip_m) {
       const double scale = g0[i].head<3>().norm() + 1e-6;
       EXPECT_NEAR(fd, g0[i][c], 2e-4 * scale) << "node " << i << " dof " << c << " slip " << slip_m;
       // Hessian column c of node i: gradient differences at node i and its neighbours
-      wall.begin_passes(dp.first, ng);
       rod::assemble(st.rodm, dp, 1.0, false);
-      wall.begin_passes(dm.first, ng);
       rod::assemble(st.rodm, dm, 1.0, false);
       const rod::Vec6 col = (dp.grad[i] - dm.grad[i]) / (2.0 * h);
       const double hscale = h0.diag[i].cwiseAbs().maxCoeff();
@@ -243,9 +238,7 @@ void check_consistency(double slip_m) {
       rod::RodData dp = d, dm = d;
       dp.spin[i] += hs * rod::Vec3::Unit(c);
       dm.spin[i] -= hs * rod::Vec3::Unit(c);
-      wall.begin_passes(dp.first, ng);
       rod::assemble(st.rodm, dp, 1.0, false);
-      wall.begin_passes(dm.first, ng);
       rod::assemble(st.rodm, dm, 1.0, false);
       const rod::Vec6 col = (dp.grad[i] - dm.grad[i]) / (2.0 * hs);
       // column 3 + c of the assembled diagonal block minus the elastic part, which does not

@@ -51,7 +51,6 @@ void check_walk(const vessel::SceneDef& def, unsigned seed, int passes, double s
   const double radius = model->rod.elem[0].radius;
   long long compared = 0, nonzero = 0;
   for (int pass = 0; pass < passes; ++pass) {
-    wall.begin_passes(0, 1);
     for (int k = 0; k < n; ++k) {
       Walker& w = pts[k];
       const double len = t.vessel(w.vessel).line.s_end();
@@ -60,14 +59,14 @@ void check_walk(const vessel::SceneDef& def, unsigned seed, int passes, double s
       if (u(rng) < 0.02) w.off = lateral(w, reach * u(rng));  // a jump
       const rod::Vec3 p = where(t, w);
       rod::PotentialSample out;
-      wall.sample(p, radius, out);
+      wall.sample(rod::SampleId{k, 0, 1}, p, radius, out);
       WallSample ref;
       wall.query(p, radius, nullptr, ref);
       ASSERT_EQ(out.value, ref.value) << "pass " << pass << " point " << k;
       ASSERT_EQ(out.gradient, ref.gradient) << "pass " << pass << " point " << k;
       ASSERT_EQ(out.hessian, ref.hessian) << "pass " << pass << " point " << k;
       // the force samples of measure through the same kind of slot
-      ASSERT_EQ(wall.force_gradient(k, 0, 1, p, radius), ref.gradient) << "pass " << pass << " point " << k;
+      ASSERT_EQ(wall.force_gradient(rod::SampleId{k, 0, 1}, p, radius), ref.gradient) << "pass " << pass << " point " << k;
       nonzero += ref.value > 0.0 ? 1 : 0;
       ++compared;
     }
@@ -99,12 +98,11 @@ TEST(Wall, ThePushedCentredCatheterNeedsNoQueriesAfterTheFirstPass) {
   const double radius = model->rod.elem[0].radius;
   long long after_first = 0;
   for (int pass = 0; pass < 40; ++pass) {
-    wall.begin_passes(0, 1);
     if (pass == 1) after_first = wall.queries;
     for (int k = 0; k < n; ++k) {
       const rod::Vec3 p(0.0, 0.0, 0.05 + 1e-3 * k + 5e-4 * pass);
       rod::PotentialSample out;
-      wall.sample(p, radius, out);
+      wall.sample(rod::SampleId{k, 0, 1}, p, radius, out);
       EXPECT_EQ(out.value, 0.0);
     }
   }

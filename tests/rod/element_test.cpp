@@ -112,7 +112,7 @@ INSTANTIATE_TEST_SUITE_P(Variants, ElementFD, ::testing::Values(Variant::paper, 
 struct QuarticPotential : ExternalPotential {
   Vec3 c = Vec3(0.3, 0.1, -0.2), n = Vec3(0.0, 0.6, 0.8);
   double a = 50.0, b = 3.0;
-  void sample(const Vec3& p, double r, PotentialSample& o) const override {
+  void sample(SampleId, const Vec3& p, double r, PotentialSample& o) const override {
     const Vec3 d = p - c;
     const double d2 = d.squaredNorm();
     o.value = 0.25 * a * d2 * d2 + b * p.dot(n) * r;

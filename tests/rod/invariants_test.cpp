@@ -8,6 +8,7 @@
 #include <cstring>
 #include <limits>
 #include <string>
+#include <vector>
 #include <new>
 
 #include "cathlab/rod/assemble.hpp"
@@ -31,7 +32,7 @@ namespace cathlab::rod {
 namespace {
 
 struct Wall : ExternalPotential {  // a soft floor under the rod
-  void sample(const Vec3& p, double r, PotentialSample& o) const override {
+  void sample(SampleId, const Vec3& p, double r, PotentialSample& o) const override {
     const double pen = (-0.1 + r) - p.y();
     if (pen <= 0.0) return;
     o.value = 0.5e3 * pen * pen;
@@ -121,7 +122,7 @@ TEST(Invariants, InternalForcesBalanceTheLoads) {
 // the state as unusable (+inf) although the energy is finite, with every element kernel
 struct NanGradientAt : ExternalPotential {
   Vec3 at;
-  void sample(const Vec3& p, double, PotentialSample& o) const override {
+  void sample(SampleId, const Vec3& p, double, PotentialSample& o) const override {
     if ((p - at).norm() < 1e-4) o.gradient.y() = std::nan("");
   }
 };
@@ -144,6 +145,38 @@ TEST(Invariants, NonFiniteGradientAloneMakesTheAssemblyInfinite) {
     }
   }
   set_element_kernel(before.c_str());
+}
+
+// every potential sample of a pass names its element and Gauss point: each (element, point) of
+// the active range once, with the rule's count, in assemble and energy_at alike
+struct RecordsSamples : ExternalPotential {
+  mutable std::vector<int> seen;
+  void sample(SampleId at, const Vec3&, double, PotentialSample&) const override {
+    EXPECT_GE(at.point, 0);
+    EXPECT_LT(at.point, at.points);
+    seen.push_back(at.flat());
+  }
+};
+
+TEST(Invariants, PotentialSamplesCarryTheirElementAndGaussPoint) {
+  RodModel m = test::straight_rod(12, Variant::midpoint);
+  RodData d;
+  make_data(m, d);
+  RecordsSamples pot;
+  d.potential = &pot;
+  set_first_active(m, d, 3);
+  for (int ng = 1; ng <= 4; ++ng) {
+    d.gauss_points = ng;
+    std::vector<int> want;
+    for (int e = d.first; e < m.nelem(); ++e)
+      for (int g = 0; g < ng; ++g) want.push_back(e * ng + g);
+    pot.seen.clear();
+    assemble(m, d, 1.0, true);
+    EXPECT_EQ(pot.seen, want) << ng << " points, assemble";
+    pot.seen.clear();
+    energy_at(m, d, 1.0, d.pos, d.rot, d.spin);
+    EXPECT_EQ(pot.seen, want) << ng << " points, energy_at";
+  }
 }
 
 // the dead loads' finiteness is checked where they are added (nodes without a load skip)

@@ -181,7 +181,7 @@ TEST(Solver, GravityOnCantilever) {
 // a wall at y = -h below the rod: P = k/2 (h + y - r)^2 when y < r - h ... here a half-space
 struct Floor : ExternalPotential {
   double level = -0.05, stiffness = 1e4;
-  void sample(const Vec3& p, double r, PotentialSample& o) const override {
+  void sample(SampleId, const Vec3& p, double r, PotentialSample& o) const override {
     const double pen = (level + r) - p.y();  // > 0 when the surface of the rod is below the floor
     if (pen <= 0.0) return;
     o.value = 0.5 * stiffness * pen * pen;

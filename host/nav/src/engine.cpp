@@ -58,6 +58,10 @@ Engine::Engine(std::shared_ptr<const Model> model) : model_(std::move(model)) {
   wall_ = std::make_unique<WallPotential>(m);
   const int nn = m.nnode();
   rod::make_data(m.rod, state_.rod);
+  // every assembly of the state is on elastic + wall energy with the settings' Gauss rule
+  // (the tangential placement's and the semi-implicit sweep's elastic matrices: assemble_elastic)
+  state_.rod.potential = wall_.get();
+  state_.rod.gauss_points = m.settings.gauss_points;
   state_.rodm = m.rod;
   state_.hint.assign(nn, vessel::Hint{});
   state_.wall_d.assign(nn, -1.0);
@@ -111,7 +115,7 @@ const StepReport& Engine::reset(double inserted_m, double twist_rad) {
   st.twist_rad = twist_rad;
   st.warnings = 0;
   st.report.friction_samples = wall_->anchor_friction(st.rod, st.rodm);
-  relax(m, st, *wall_);
+  relax(m, st);
   measure(m, st, *wall_);
   set_insertion_load(m, st);
   st.target_inserted_m = ins0;
@@ -158,9 +162,9 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
   } else if (free_now) {
     // the rigid move is still the best guess; relax from it
   } else {
-    place(m, st, x1, old_first, *wall_);
+    place(m, st, x1, old_first);
   }
-  const rod::Status s = relax(m, st, *wall_);
+  const rod::Status s = relax(m, st);
   iterations += s.iterations;
   st.report.residual = s.residual;
   bool finite = true;
@@ -175,7 +179,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
   while (s2.converged && st.report.max_penetration_m > m.settings.max_penetration_m && raised < m.settings.max_alpha_raises) {
     wall_->set_alpha(wall_->alpha() * 10.0);
     ++raised;
-    s2 = relax(m, st, *wall_);
+    s2 = relax(m, st);
     iterations += s2.iterations;
     measure(m, st, *wall_);
   }
@@ -243,7 +247,7 @@ void Engine::run_to_target() {
       frac *= 0.5;
       if (frac < finest * (1.0 - 1e-9)) {
         // give up for now: keep the last good state, the next call tries again
-        relax(m, st, *wall_);
+        relax(m, st);
         measure(m, st, *wall_);
         // that relaxation runs at the scene's alpha: a state that met the limit only with a
         // raised alpha can settle back out past it (0.10015 mm seen); then keep it as it was

@@ -103,7 +103,7 @@ void measure(const Model& m, State& st, const WallPotential& wall) {
     // (what the query would return), so it needs no query
     for (int g = 0; g < r.n; ++g) {
       const double s = r.x[g], wl = r.w[g] * l;
-      const rod::Vec3 grad = wall.force_gradient(e, g, r.n, (1.0 - s) * d.pos[e] + s * d.pos[e + 1], rad);
+      const rod::Vec3 grad = wall.force_gradient(rod::SampleId{e, g, r.n}, (1.0 - s) * d.pos[e] + s * d.pos[e + 1], rad);
       st.wall_force[e] -= wl * (1.0 - s) * grad;
       st.wall_force[e + 1] -= wl * s * grad;
     }

@@ -66,7 +66,14 @@ bool predict(const Model& m, State& st, const rod::Vec6& x1, int old_first) {
   return true;
 }
 
-void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const WallPotential& wall) {
+void assemble_elastic(const rod::RodModel& rm, rod::RodData& d) {
+  const rod::ExternalPotential* wall = d.potential;
+  d.potential = nullptr;
+  rod::assemble(rm, d, 1.0, true);
+  d.potential = wall;
+}
+
+void place(const Model& m, State& st, const rod::Vec6& x1, int old_first) {
   rod::RodData& d = st.rod;
   const int f = d.first, lo = f + 1, hi = m.nnode() - 1;
   Placement how = m.settings.placement;
@@ -84,10 +91,7 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
       break;
     case Placement::tangential: {
       // elastic Hessian only: contact enters as the tangent-plane restriction
-      const rod::ExternalPotential* pot = d.potential;
-      d.potential = nullptr;
-      rod::assemble(st.rodm, d, 1.0, true);
-      d.potential = pot;
+      assemble_elastic(st.rodm, d);
       rod::BlockTridiag& k = d.hess;
       for (int i = lo; i <= hi; ++i) d.rhs[i].setZero();
       d.rhs[lo] = -(k.off[f].transpose() * x1);  // -K_21 y_1
@@ -110,19 +114,15 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
         bool finite = true;
         for (int i = lo; i <= hi && finite; ++i) finite = d.step[i].allFinite();
         if (finite) {
-          // the trivial guess in the rod's trial arrays, then compare energies
+          // the trivial guess in the rod's trial arrays, then compare energies (elastic + wall)
           rod::copy_to_trial(d, f, hi);
           d.trial_pos[f] = d.clamp_pos;
           d.trial_rot[f] = d.clamp_rot;
-          const rod::ExternalPotential* keep = d.potential;
-          d.potential = &wall;
-          wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
           const double e_trivial = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
           apply_step(d, lo, hi);
           d.pos[f] = d.clamp_pos;
           d.rot[f] = d.clamp_rot;
           const double e_placed = rod::energy_at(st.rodm, d, 1.0, d.pos, d.rot, d.spin);
-          d.potential = keep;
           if (!(e_placed <= e_trivial)) {
             rod::take_trial(d, lo, hi);
             ++st.placement_rejects;

@@ -28,7 +28,7 @@ namespace cathlab::nav {
 
 namespace {
 
-rod::Status relax_semi_implicit(const Model& m, State& st, WallPotential& wall) {
+rod::Status relax_semi_implicit(const Model& m, State& st) {
   rod::RodData& d = st.rod;
   rod::Status status;
   const int f = d.first, lo = f + 1, hi = m.nnode() - 1;
@@ -38,9 +38,7 @@ rod::Status relax_semi_implicit(const Model& m, State& st, WallPotential& wall) 
   const double sp = m.rod.force_scale / m.rod.length, sr = m.rod.torque_scale;
   int hint = 0;
   for (int it = 0; it < m.settings.penalty_iterations; ++it) {
-    d.potential = nullptr;
-    rod::assemble(st.rodm, d, 1.0, true);
-    d.potential = &wall;
+    assemble_elastic(st.rodm, d);
     const double e = rod::assemble(st.rodm, d, 1.0, false);
     if (!std::isfinite(e)) break;
     double res = 0.0;
@@ -97,8 +95,7 @@ double residual(const Model& m, const rod::RodData& d, int lo, int hi) {
 // the positions, so one solve relaxes the stiff axial / shear modes that make plain Newton crawl
 // when the step turns elements a lot (the idea of the rod solver's trial re-solve). Overwrites
 // d.grad / d.hess; false if the position block is not positive definite.
-bool relax_positions(const rod::RodModel& rm, rod::RodData& d, WallPotential& wall, int lo, int hi) {
-  wall.begin_passes(d.first, std::clamp(d.gauss_points, 1, 4));
+bool relax_positions(const rod::RodModel& rm, rod::RodData& d, int lo, int hi) {
   if (!std::isfinite(rod::assemble_at(rm, d, 1.0, true, d.trial_pos, d.trial_rot, d.trial_spin))) return false;
   for (int i = lo; i <= hi; ++i) {
     d.hess.diag[i].bottomRows<3>().setZero();
@@ -116,7 +113,7 @@ bool relax_positions(const rod::RodModel& rm, rod::RodData& d, WallPotential& wa
   return true;
 }
 
-rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
+rod::Status relax_newton(const Model& m, State& st) {
   rod::RodData& d = st.rod;
   rod::Status status;
   status.load_factor = 1.0;
@@ -136,7 +133,6 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
   bool robust = st.report.halvings > 0;
   for (;;) {
     if (!fresh) {
-      wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
       energy = rod::assemble(st.rodm, d, 1.0, true);
       fresh = true;
       if (!std::isfinite(energy)) break;
@@ -202,13 +198,11 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
     bool accepted = false;
     for (int ls = 0; ls < 30; ++ls) {
       rod::set_trial(d, f, lo, hi, t);
-      wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
       double et = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
       if (robust) {
         for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
-        bool better = relax_positions(st.rodm, d, wall, lo, hi);
+        bool better = relax_positions(st.rodm, d, lo, hi);
         if (better) {
-          wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
           const double er = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
           better = std::isfinite(er) && er <= et;
           if (better) et = er;
@@ -242,7 +236,6 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
     }
   }
   if (!fresh) {
-    wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
     rod::assemble(st.rodm, d, 1.0, false);
   }
   status.energy = d.elastic_energy + d.potential_energy + d.load_energy;
@@ -258,18 +251,15 @@ rod::Status relax_newton(const Model& m, State& st, WallPotential& wall) {
 
 }  // namespace
 
-rod::Status relax(const Model& m, State& st, WallPotential& wall) {
+rod::Status relax(const Model& m, State& st) {
   rod::RodData& d = st.rod;
-  d.potential = &wall;
-  d.gauss_points = m.settings.gauss_points;
   d.clamped = true;
-  wall.begin_passes(d.first, std::clamp(d.gauss_points, 1, 4));
   if (m.settings.relaxation == Relaxation::semi_implicit) {
     st.tangent_ok = false;
     st.free_equilibrium = false;
-    return relax_semi_implicit(m, st, wall);
+    return relax_semi_implicit(m, st);
   }
-  return relax_newton(m, st, wall);
+  return relax_newton(m, st);
 }
 
 double factor_min_shift(rod::BlockTridiag& k, int lo, int hi, double sp, double sr, double g1, int kmax, int& hint) {

@@ -11,7 +11,6 @@ WallPotential::WallPotential(const Model& m) : m_(m) {
   opt_.hessian = m.settings.wall_hessian;
   slots_.resize(4 * static_cast<size_t>(m.nnode()));
   anchors_.resize(slots_.size());
-  m_nnode_ = m.nnode();
   mu_ = 0.0;
   for (double mu : m.elem_friction) mu_ = std::max(mu_, mu);
   eps_ = m.settings.friction_slip_m;
@@ -63,8 +62,8 @@ int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& r
   if (!(mu_ > 0.0)) return 0;
   for (Anchor& a : anchors_) a.lam = 0.0;
   anchored_ = 0;
-  // the count relax() gives the rod (d.gauss_points is only set there: before the first
-  // relaxation it is RodData's default, and the slots would not be the rod's samples)
+  // the rule the engine's rod assembles with (Engine sets d.gauss_points from the settings; a
+  // copy of the state may carry another), so the anchors are the rod's samples
   const int ng = std::clamp(m_.settings.gauss_points, 1, 4);
   const double* xs = gauss_abscissae(ng);
   const int hi = rod.nnode() - 1;
@@ -74,7 +73,7 @@ int WallPotential::anchor_friction(const rod::RodData& d, const rod::RodModel& r
     if (!(mu > 0.0)) continue;
     for (int g = 0; g < ng; ++g) {
       const rod::Vec3 p = (1.0 - xs[g]) * d.pos[e] + xs[g] * d.pos[e + 1];
-      const std::size_t k = static_cast<std::size_t>(e * ng + g) % slots_.size();
+      const std::size_t k = slot_of(rod::SampleId{e, g, ng});
       Slot& sl = slots_[k];
       if (certainly_inside(sl, p, r)) continue;
       WallSample w;
@@ -130,8 +129,8 @@ bool WallPotential::in_ball(Slot& sl, const rod::Vec3& p, double radius) const {
   return true;
 }
 
-rod::Vec3 WallPotential::force_gradient(int e, int g, int gauss, const rod::Vec3& p, double radius) const {
-  Slot& sl = slots_[static_cast<size_t>(e * gauss + g) % slots_.size()];
+rod::Vec3 WallPotential::force_gradient(rod::SampleId at, const rod::Vec3& p, double radius) const {
+  Slot& sl = slots_[slot_of(at)];
   if (certainly_inside(sl, p, radius)) {
     ++skipped;
     return rod::Vec3::Zero();
@@ -183,10 +182,10 @@ void WallPotential::query(const rod::Vec3& p, double radius, const vessel::Hint*
   }
 }
 
-std::size_t WallPotential::wall_sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
-  const std::size_t k = static_cast<size_t>(base_ + cursor_ % per_pass_) % slots_.size();
+std::size_t WallPotential::wall_sample(rod::SampleId at, const rod::Vec3& p, double radius,
+                                       rod::PotentialSample& out) const {
+  const std::size_t k = slot_of(at);
   Slot& sl = slots_[k];
-  ++cursor_;
   if (certainly_inside(sl, p, radius)) {
     ++skipped;
     return k;  // `out` arrives zeroed: no potential, no force, no stiffness
@@ -199,13 +198,13 @@ std::size_t WallPotential::wall_sample(const rod::Vec3& p, double radius, rod::P
   return k;
 }
 
-void WallPotential::sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
-  wall_sample(p, radius, out);
+void WallPotential::sample(rod::SampleId at, const rod::Vec3& p, double radius, rod::PotentialSample& out) const {
+  wall_sample(at, p, radius, out);
 }
 
-void WallPotential::sample_with_spin(const rod::Vec3& p, const rod::Vec3& spin, double radius,
+void WallPotential::sample_with_spin(rod::SampleId at, const rod::Vec3& p, const rod::Vec3& spin, double radius,
                                      rod::PotentialSample& out) const {
-  const std::size_t k = wall_sample(p, radius, out);
+  const std::size_t k = wall_sample(at, p, radius, out);
   // the lagged friction also holds a sample that is now certainly inside but touched at the
   // substep's start
   if (mu_ > 0.0) add_friction(k, p, spin, out);
@@ -224,7 +223,7 @@ bool WallPotential::certainly_free(const rod::RodData& d, const rod::RodModel& r
     const double r = rod.elem[e].radius;
     for (int g = 0; g < ng; ++g) {
       const rod::Vec3 p = (1.0 - xs[g]) * d.pos[e] + xs[g] * d.pos[e + 1];
-      Slot& sl = slots_[static_cast<size_t>(e * ng + g) % slots_.size()];
+      Slot& sl = slots_[slot_of(rod::SampleId{e, g, ng})];
       if (certainly_inside(sl, p, r)) continue;
       // the bound is not enough: ask the tree (exact) and refresh the slot
       WallSample w;

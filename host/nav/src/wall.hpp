@@ -30,10 +30,11 @@ struct WallSample {
 // evaluation. Both bounds only ever replace a query whose answer would be "inside": zero
 // potential, force and stiffness, so every result is bit-identical to querying (the sphere
 // bound's margin, 1e-12 m beyond the -1e-9 m of certainly_free, dwarfs its rounding).
-// Slots are per material sample, element e's Gauss point g in slot e * gauss + g (the rod asks
-// elements first..n-1, Gauss points in order, the same count in every pass), so a slot is the
-// same material point across substeps and feeds; a wrong slot would only make a bound fail. Behind the access plane the union is at most the
-// sheath's distance, so a sample inside the sheath lumen is zero without a tree query.
+// Slots are per material sample, element e's Gauss point g of ng in slot e * ng + g
+// (rod::SampleId::flat, the identity the rod passes with each sample), so a slot is the same
+// material point across passes, substeps and feeds; a wrong slot would only make a bound fail.
+// Behind the access plane the union is at most the sheath's distance, so a sample inside the
+// sheath lumen is zero without a tree query.
 //
 // Friction (Settings::wall_friction = mu > 0; the paper is frictionless). Coulomb friction is
 // not a potential, so it enters as a lagged one per substep (the incremental-potential view of
@@ -53,27 +54,19 @@ struct WallSample {
 class WallPotential final : public rod::ExternalPotential {
  public:
   explicit WallPotential(const Model& m);
-  // the rod will now ask `gauss` points on each element first..nnode-2 per assembly pass
-  void begin_passes(int first, int gauss) const {
-    cursor_ = 0;
-    gauss_ = gauss < 1 ? 1 : gauss;
-    base_ = first * gauss_;
-    per_pass_ = (m_nnode_ - 1 - first) * gauss_;
-    if (per_pass_ < 1) per_pass_ = 1;
-  }
   // true if every Gauss sample of the active rod is certainly inside (zero potential), from the
   // cached bounds and the sheath alone: no tree query
   bool certainly_free(const rod::RodData& d, const rod::RodModel& rod) const;
-  // the wall gradient at the element's Gauss sample g of `gauss` (measure's nodal forces): zero
-  // without a query where the slot's bounds prove the sample inside, as the query would say
-  rod::Vec3 force_gradient(int e, int g, int gauss, const rod::Vec3& p, double radius) const;
+  // the wall gradient at sample `at` (measure's nodal forces): zero without a query where the
+  // slot's bounds prove the sample inside, as the query would say
+  rod::Vec3 force_gradient(rod::SampleId at, const rod::Vec3& p, double radius) const;
   // sample with an explicit hint (per-node queries)
   void query(const rod::Vec3& p, double radius, const vessel::Hint* hint, WallSample& out) const;
-  // rod's interface: warm-started by the previous sample (the rod asks along the catheter)
-  void sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const override;
+  // rod's interface: through the sample's slot (its bounds, its warm start for the query)
+  void sample(rod::SampleId at, const rod::Vec3& p, double radius, rod::PotentialSample& out) const override;
   // with friction: the slip includes the section's rotation since the anchor (the surface point
   // at the contact, r n from the axis, moves by r dspin x n)
-  void sample_with_spin(const rod::Vec3& p, const rod::Vec3& spin, double radius,
+  void sample_with_spin(rod::SampleId at, const rod::Vec3& p, const rod::Vec3& spin, double radius,
                         rod::PotentialSample& out) const override;
   // friction: the anchors of a substep from the state it starts at (d, rod: the active rod);
   // a no-op (anchors off) when mu = 0. Returns the number of anchored samples.
@@ -118,6 +111,8 @@ class WallPotential final : public rod::ExternalPotential {
     refresh_foot(sl, w);
   }
   void refresh_foot(Slot& sl, const WallSample& w) const;
+  // the slot (and anchor) index of a sample
+  std::size_t slot_of(rod::SampleId at) const { return static_cast<std::size_t>(at.flat()) % slots_.size(); }
   struct Anchor {
     rod::Vec3 p0 = rod::Vec3::Zero();
     rod::Vec3 spin0 = rod::Vec3::Zero();
@@ -128,14 +123,12 @@ class WallPotential final : public rod::ExternalPotential {
   };
   // adds the lagged friction of slot k at (p, spin) to out (nothing when the anchor is off)
   void add_friction(std::size_t k, const rod::Vec3& p, const rod::Vec3& spin, rod::PotentialSample& out) const;
-  // the wall part of a sample through slot k (the bounds or a query)
-  std::size_t wall_sample(const rod::Vec3& p, double radius, rod::PotentialSample& out) const;
+  // the wall part of a sample through its slot (the bounds or a query); returns the slot index
+  std::size_t wall_sample(rod::SampleId at, const rod::Vec3& p, double radius, rod::PotentialSample& out) const;
   mutable std::vector<Slot> slots_;  // (4 * nnode)
   mutable std::vector<Anchor> anchors_;  // (4 * nnode), the slots' indices
   double mu_ = 0.0, eps_ = 1.0;  // mu_: the largest element coefficient
   mutable int anchored_ = 0;  // anchors with lam > 0
-  int m_nnode_ = 0;
-  mutable int cursor_ = 0, per_pass_ = 1, gauss_ = 1, base_ = 0;
 };
 
 }  // namespace cathlab::nav

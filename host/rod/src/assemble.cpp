@@ -218,7 +218,7 @@ double assemble_at(const RodModel& m, RodData& d, double lf, bool hessian, const
         const double s = gr.x[g], wl = gr.w[g] * ep.length;
         const Vec3 x = (1.0 - s) * pos[e] + s * pos[e + 1];
         PotentialSample ps;
-        d.potential->sample_with_spin(x, (1.0 - s) * spin[e] + s * spin[e + 1], ep.radius, ps);
+        d.potential->sample_with_spin(SampleId{e, g, gr.n}, x, (1.0 - s) * spin[e] + s * spin[e + 1], ep.radius, ps);
         bad_grad = bad_grad || !all_finite(ps.gradient.data(), 3) || (ps.has_spin && !all_finite(ps.spin_gradient.data(), 3));
         e_pot += wl * ps.value;
         d.grad[e].head<3>() += wl * (1.0 - s) * ps.gradient;
@@ -292,8 +292,8 @@ double energy_at(const RodModel& m, const RodData& d, double lf, const std::vect
       for (int g = 0; g < gr.n; ++g) {
         const double s0 = gr.x[g];
         PotentialSample ps;
-        d.potential->sample_with_spin((1.0 - s0) * pos[el] + s0 * pos[el + 1], (1.0 - s0) * spin[el] + s0 * spin[el + 1],
-                                      ep.radius, ps);
+        d.potential->sample_with_spin(SampleId{el, g, gr.n}, (1.0 - s0) * pos[el] + s0 * pos[el + 1],
+                                      (1.0 - s0) * spin[el] + s0 * spin[el + 1], ep.radius, ps);
         e += gr.w[g] * ep.length * ps.value;
       }
     }

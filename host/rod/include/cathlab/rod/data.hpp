@@ -25,16 +25,28 @@ struct PotentialSample {
   Mat3 hessian_ps = Mat3::Zero();     // d2/(dp dspin), rows p [J/m^2]
   Mat3 hessian_ss = Mat3::Zero();     // d2/dspin2 [J/m]
 };
+// which of the rod's samples a call is: Gauss point `point` (0 .. points - 1, in order along
+// the element) of element `element`. One identity is one material point in every assembly with
+// the same Gauss rule, whatever the order or number of the calls, so a potential can keep a
+// cache per sample (nav's wall: its distance bounds and warm starts).
+struct SampleId {
+  int element = 0;
+  int point = 0;
+  int points = 1;  // Gauss points per element of the assembly (1..4)
+  // element * points + point: unique over the rod for one rule
+  int flat() const { return element * points + point; }
+};
 class ExternalPotential {
  public:
   virtual ~ExternalPotential() = default;
   // must write finite numbers; `out` arrives zeroed
-  virtual void sample(const Vec3& p, double radius, PotentialSample& out) const = 0;
+  virtual void sample(SampleId at, const Vec3& p, double radius, PotentialSample& out) const = 0;
   // what the rod calls: the same with the accumulated rotation at the point; a potential that
   // depends on it overrides this (and may set out.has_spin)
-  virtual void sample_with_spin(const Vec3& p, const Vec3& spin, double radius, PotentialSample& out) const {
+  virtual void sample_with_spin(SampleId at, const Vec3& p, const Vec3& spin, double radius,
+                                PotentialSample& out) const {
     (void)spin;
-    sample(p, radius, out);
+    sample(at, p, radius, out);
   }
 };
 
