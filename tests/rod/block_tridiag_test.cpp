@@ -163,6 +163,39 @@ TEST(BlockTridiag, AllLengthsAndIndefiniteAnywhere) {
   }
 }
 
+// the smallest grid shift that factors, searched downward from any hint, is the one the plain
+// upward search finds; the factor left is of that shift, and the hint becomes its index
+TEST(BlockTridiag, FactorMinShiftFindsTheUpwardSearchsShiftFromAnyHint) {
+  std::mt19937 rng(11);
+  BlockTridiag k;
+  random_chain(k, 12, rng);
+  const int lo = 1, hi = 11;
+  for (int i = lo; i <= hi; ++i) k.diag[i](1, 1) -= 40.0;  // indefinite: needs a shift
+  const double g1 = 1e-3, sp = 10.0, sr = 1.0;
+  const int kmax = 16;
+  int want = -1;
+  double g = 0.0;
+  for (int i = 0; i <= kmax && want < 0; ++i) {
+    g = (i == 0) ? 0.0 : (i == 1 ? g1 : g * 10.0);
+    if (k.factor(lo, hi, g * sp, g * sr)) want = i;
+  }
+  ASSERT_GT(want, 0);
+  std::vector<Vec6> b(12, Vec6::Ones()), x(12), xr(12);
+  ASSERT_TRUE(k.factor(lo, hi, g * sp, g * sr));
+  k.solve(lo, hi, b, xr);
+  for (int hint : {0, want - 1, want, want + 3, kmax, kmax + 5}) {
+    int h = hint;
+    EXPECT_EQ(factor_min_shift(k, lo, hi, sp, sr, g1, kmax, h), g) << "hint " << hint;
+    EXPECT_EQ(h, want) << "hint " << hint;
+    k.solve(lo, hi, b, x);
+    for (int i = lo; i <= hi; ++i) EXPECT_EQ(x[i], xr[i]) << "hint " << hint;
+  }
+  for (int i = lo; i <= hi; ++i) k.diag[i](1, 1) = -1e300;  // no grid shift factors
+  int h = 3;
+  EXPECT_EQ(factor_min_shift(k, lo, hi, sp, sr, g1, kmax, h), -1.0);
+  EXPECT_EQ(h, kmax);
+}
+
 // the partitioned order (segments in SIMD lanes, separators last) on every chain length that
 // gives each segment layout of 4 and 8 lanes (equal segments, one longer, all but one longer):
 // solves like the dense matrix, with shifts, in place and from a copy, and refuses an indefinite block wherever

@@ -162,9 +162,9 @@ TEST(Invariants, PotentialSamplesCarryTheirElementAndGaussPoint) {
   RodModel m = test::straight_rod(12, Variant::midpoint);
   RodData d;
   make_data(m, d);
+  set_first_active(m, d, 3);  // samples of the active elements 3.. only
   RecordsSamples pot;
   d.potential = &pot;
-  set_first_active(m, d, 3);
   for (int ng = 1; ng <= 4; ++ng) {
     d.gauss_points = ng;
     std::vector<int> want;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <utility>
 
 #include "scenes.hpp"
 
@@ -205,6 +206,39 @@ TEST(Solver, RodRestsOnAPotentialFloor) {
   // penetration of the tip is about P / (k l_contact): small against the free deflection
   EXPECT_GT(d.pos.back().y(), floor.level + m.elem.back().radius - 0.02);
   EXPECT_LT(d.pos.back().y(), floor.level + m.elem.back().radius);
+}
+
+// nav's loop shape (tests before the factor, the assembly reused, plain iterations, 30 trials,
+// a shift hint) reaches the rod's equilibrium; the converged state's last assembly is kept, so
+// gradient and energy are the state's without a final assembly
+TEST(Solver, NavLoopShapeReachesTheSameEquilibrium) {
+  RodModel m = test::straight_rod(20, Variant::midpoint);
+  Floor floor;
+  auto run = [&](const SolverSettings& s, int* hint) {
+    RodData d;
+    make_data(m, d);
+    d.potential = &floor;
+    d.clamp_rot = expmap(Vec3(0, 0, -0.3));  // turned down into the floor, then relaxed at once
+    const Status st = newton(m, d, s, 1.0, hint);
+    EXPECT_TRUE(st.converged);
+    return std::pair<RodData, Status>(d, st);
+  };
+  SolverSettings nav;
+  nav.test_before_factor = true;
+  nav.reuse_assembly = true;
+  nav.plain_iterations = 2;
+  nav.line_search_trials = 30;
+  int hint = 5;
+  const auto [dr, sr] = run(SolverSettings{}, nullptr);
+  const auto [dn, sn] = run(nav, &hint);
+  EXPECT_GT(dn.potential_energy, 0.0);
+  EXPECT_GE(hint, 0);
+  for (int i = 0; i < m.nnode(); ++i) EXPECT_LT((dn.pos[i] - dr.pos[i]).norm(), 1e-9 * m.length) << i;
+  RodData da = dn;
+  const double e = assemble(m, da, 1.0, true);
+  EXPECT_EQ(e, sn.energy);
+  for (int i = 1; i < m.nnode(); ++i) EXPECT_EQ(da.grad[i], dn.grad[i]) << i;
+  EXPECT_EQ(residual_max(m, da.grad, 1, m.nnode() - 1), sn.residual);
 }
 
 TEST(Solver, FeedingInAtTheInsertionNode) {

@@ -150,7 +150,7 @@ bool Engine::substep(double inserted_m, double twist_rad, int& iterations) {
   // elements fed in straight must be unstrained too (a preformed head comes in straightened)
   bool free_now = was_free;
   for (int e = st.rod.first; e < old_first && free_now; ++e) free_now = m.feeds_unstrained[e] != 0;
-  if (free_now && move_rigidly_if_free(m, st, *wall_)) {
+  if (free_now && move_rigidly_if_free(st, *wall_)) {
     // stress free before, rigidly moved, nothing can touch: the exact equilibrium
     ++st.rigid_substeps;
     st.tangent_ok = false;

@@ -8,6 +8,12 @@
 
 namespace cathlab::nav {
 
+namespace {
+// halvings before the relaxation's line search gives up and the shift grows; the navigation
+// figures and digests (docs/nav.md) are measured with 30, the rod's default is 40
+constexpr int kLineSearchTrials = 30;
+}  // namespace
+
 std::string validate_settings(const Settings& s) {
   auto pos = [](double v) { return v > 0.0 && std::isfinite(v); };
   if (!pos(s.head_element_m)) return "settings.head_element_m must be > 0";
@@ -146,6 +152,15 @@ std::shared_ptr<const Model> make_model(std::shared_ptr<const vessel::Scene> sce
   so.max_displacement_step = settings.max_newton_move_m / m->rod.length;
   so.load_steps = 1;
   so.max_cuts = 0;
+  // the relaxation's loop shape (relax.cpp): tests on each assembly before it is factored, an
+  // assembly reused until a step is taken and left as the converged state's, plain iterations
+  // without the position re-solve first, fewer line-search trials; full Newton only (a chord
+  // iteration assembles no Hessian, and the predictor needs the converged state's)
+  so.test_before_factor = true;
+  so.reuse_assembly = true;
+  so.plain_iterations = settings.plain_newton_iterations;
+  so.line_search_trials = kLineSearchTrials;
+  so.reuse_factor = false;
   return m;
 }
 

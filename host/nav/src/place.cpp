@@ -108,7 +108,7 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first) {
         d.rhs[j] = p * d.rhs[j];
       }
       // 0, 1e-8, ..., 1e3 on the positions (12 grid points)
-      const bool ok = factor_min_shift(k, lo, hi, 1.0, 0.0, 1e-8, 12, st.placement_shift_hint) >= 0.0;
+      const bool ok = rod::factor_min_shift(k, lo, hi, 1.0, 0.0, 1e-8, 12, st.placement_shift_hint) >= 0.0;
       if (ok) {
         k.solve(lo, hi, d.rhs, d.step);
         bool finite = true;
@@ -136,24 +136,9 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first) {
   d.rot[f] = d.clamp_rot;
 }
 
-bool move_rigidly_if_free(const Model& m, State& st, const WallPotential& wall) {
-  // rigid with the insertion node: a proper rotation (exp of its log) and rotate_left's polar
-  // correction, so that thousands of rigid substeps in a row do not let the node rotations
-  // drift off SO(3) (g M with a slightly non-orthogonal g compounds; seen: the factorisation
-  // failing at every shift after ~1300 rigid substeps in the Y-tube walk)
-  rod::RodData& d = st.rod;
-  const int f = d.first;
-  const rod::Vec3 dphi = rod::logmap(d.clamp_rot * d.rot[f].transpose());
-  const rod::Mat3 g = rod::expmap(dphi);
-  const rod::Vec3 p0 = d.pos[f];
-  for (int i = f; i < m.nnode(); ++i) {
-    d.pos[i] = d.clamp_pos + g * (d.pos[i] - p0);
-    rod::rotate_left(d.rot[i], dphi);
-    d.spin[i] += dphi;
-  }
-  d.pos[f] = d.clamp_pos;
-  d.rot[f] = d.clamp_rot;
-  return wall.certainly_free(d, st.rodm);
+bool move_rigidly_if_free(State& st, const WallPotential& wall) {
+  rod::place_rigidly(st.rodm, st.rod);  // rigid with the insertion node, kept on SO(3)
+  return wall.certainly_free(st.rod, st.rodm);
 }
 
 }  // namespace cathlab::nav

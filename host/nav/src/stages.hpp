@@ -24,7 +24,7 @@ void assemble_elastic(const rod::RodModel& rm, rod::RodData& d);
 
 // the exact move of a stress-free catheter: rigid with the insertion node; true if afterwards
 // every wall sample is certainly inside (then the state is an equilibrium, nothing to relax)
-bool move_rigidly_if_free(const Model& m, State& st, const WallPotential& wall);
+bool move_rigidly_if_free(State& st, const WallPotential& wall);
 
 // relaxes to equilibrium on elastic + wall energy (st.rod.potential, the engine's wall); returns
 // the rod's status
@@ -33,13 +33,5 @@ rod::Status relax(const Model& m, State& st);
 // wall distance, normal, contact flag and force per node, midpoint distances, tip vessel;
 // fills the geometric fields of st.report
 void measure(const Model& m, State& st, const WallPotential& wall);
-
-// factors K + diag(mu sp I3, mu sr I3) with the smallest mu of the grid 0, g1, 10 g1, ...,
-// gK (built by repeated products, K = kmax) that is positive definite: the same mu as the plain
-// upward search from 0, but searched downward from grid index `hint` (the last call's answer;
-// SPD at mu stays SPD at any larger mu), so a persistently indefinite matrix costs ~3
-// factorisations instead of one per grid step. Returns the mu used, or -1 if none factors;
-// `hint` becomes the index found.
-double factor_min_shift(rod::BlockTridiag& k, int lo, int hi, double sp, double sr, double g1, int kmax, int& hint);
 
 }  // namespace cathlab::nav

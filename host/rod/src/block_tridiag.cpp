@@ -2,6 +2,7 @@
 #include "cathlab/rod/block_tridiag.hpp"
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -405,6 +406,41 @@ void BlockTridiag::multiply(int lo, int hi, const std::vector<Vec6>& x, std::vec
     if (i < hi) r.noalias() += off[i] * x[i + 1];
     y[i] = r;
   }
+}
+
+double factor_min_shift(BlockTridiag& k, int lo, int hi, double sp, double sr, double g1, int kmax, int& hint) {
+  auto grid = [g1](int i) {
+    if (i <= 0) return 0.0;
+    double g = g1;
+    for (int j = 1; j < i; ++j) g *= 10.0;
+    return g;
+  };
+  auto try_at = [&](int i) { return k.factor(lo, hi, grid(i) * sp, grid(i) * sr); };
+  int i = std::clamp(hint, 0, kmax);
+  if (try_at(i)) {
+    int good = i;
+    bool last_ok = true;
+    while (good > 0) {
+      if (try_at(good - 1)) {
+        --good;
+      } else {
+        last_ok = false;
+        break;
+      }
+    }
+    // the factor arrays hold the last attempt: redo the good one if that attempt failed
+    if (!last_ok && !try_at(good)) return -1.0;
+    hint = good;
+    return grid(good);
+  }
+  for (++i; i <= kmax; ++i) {
+    if (try_at(i)) {
+      hint = i;
+      return grid(i);
+    }
+  }
+  hint = kmax;
+  return -1.0;
 }
 
 }  // namespace cathlab::rod

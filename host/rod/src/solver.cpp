@@ -16,6 +16,17 @@ namespace {
 using MatC = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxConstraints, kMaxConstraints>;
 using VecC = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxConstraints, 1>;
 
+// the search for a factor tries mu = 0, kFirstShift, 10x that, ... up to kMaxShift, the top of
+// the kShiftGridPoints-step grid factor_min_shift walks
+constexpr double kMaxShift = 1e12;
+constexpr double kRetryShift = 1e-2;   // the first shift after a step that was no descent or failed its line search
+constexpr double kMaxCutShift = 1e10;  // the most a hard-cut step grows the shift to
+constexpr double kHardCut = 0.25;      // a step cut below this fraction asks for more shift
+constexpr double kArmijo = 1e-4;       // sufficient decrease, of the predicted one
+constexpr double kEnergyRoundOff = 1e-13;  // [1] a predicted decrease below this of the energy scale is noise
+constexpr double kRoundOffStep = 1e-13;    // [1] a Newton step below this (|dp|/L, |dphi|) is at round-off
+constexpr double kNoiseOverRoundOff = 1e3;  // the residual's noise floor over its round-off level
+
 // B_k . x for a step x (both parts)
 inline double row_dot(const LinearConstraint& c, const std::vector<Vec6>& x) {
   double r = c.coef_a.dot(x[c.node_a]);
@@ -65,10 +76,12 @@ double residual_merit(const RodModel& m, const RodData& d, const VecC& lam, int 
 
 // positions only, rotations held: with R fixed every strain's y is linear in p, so one solve
 // minimises the elastic + dead-load energy over positions exactly (the stiff axial/shear modes
-// that make plain Newton crawl through large rotations are relaxed at each trial)
+// that make plain Newton crawl through large rotations are relaxed at each trial). Assembles at
+// the trial into d.grad / d.hess; false (trial_pos partly moved or not) if that assembly is not
+// finite or the position block is not positive definite.
 // `keep_factor`: factor into d.relax_hess so that d.hess's factor survives (chord Newton)
 bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi, bool keep_factor) {
-  assemble_at(m, d, lf, true, d.trial_pos, d.trial_rot, d.trial_spin);
+  if (!std::isfinite(assemble_at(m, d, lf, true, d.trial_pos, d.trial_rot, d.trial_spin))) return false;
   BlockTridiag& kt = keep_factor ? d.relax_hess : d.hess;
   for (int i = lo; i <= hi; ++i) {
     if (keep_factor) {
@@ -126,7 +139,7 @@ bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi, b
 
 }  // namespace
 
-Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf) {
+Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf, int* shift_hint) {
   Status st;
   st.load_factor = lf;
   const int hi = m.nnode() - 1;
@@ -141,39 +154,56 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
   const int lo = d.clamped ? d.first + 1 : d.first;
   if ((st.error = check_constraints(m, d, lo)) != nullptr) return st;
   const int nc = static_cast<int>(d.constraints.size());
-  const double fs = m.force_scale, ts = m.torque_scale;
+  const double fs = m.force_scale;
   bool torques = false;
   for (int i = lo; i <= hi; ++i) torques = torques || d.torque[i].squaredNorm() > 0.0;
   // the shift is scaled to the rod's global stiffness (EI/L^3 on positions, EI/L on rotations),
   // not to diag(K): the axial EA/l there would freeze every translation
-  const double sp = fs / m.length, sr = ts;
+  const double sp = fs / m.length, sr = m.torque_scale;
+  // the residual of a stiff rod cannot drop below eps * EA/l * L, while the step it implies does
+  const double noise = std::max(s.tolerance, kNoiseOverRoundOff * m.residual_floor);
+  const bool early = s.test_before_factor && nc == 0;
+  // a chord iteration assembles no Hessian, so a kept assembly is only ever a full one
+  const bool reuse_assembly = s.reuse_assembly && !s.reuse_factor;
   double mu = 0.0;
   // chord Newton state: a factor of the Newton matrix to keep, its age, the last residual
   bool have_factor = false, last_full = false, chord_allowed = s.reuse_factor;
   int age = 0;
   double prev_res = std::numeric_limits<double>::infinity();
+  double energy = 0.0, r0 = 0.0;  // of the last assembly (r0: its gradient's residual, nc == 0)
+  bool fresh = false;        // no step taken since the last assembly (reuse_assembly)
+  double last_step = 1.0;    // [1] size of the last Newton step (the round-off stop of `early`)
+  bool relax = s.relax_positions && s.plain_iterations <= 0;  // re-solve positions at each trial
   for (int it = 0;; ++it) {
     const bool chord = chord_allowed && have_factor && last_full && age < s.reuse_max_age;
-    const double energy = assemble(m, d, lf, !chord);
-    if (!std::isfinite(energy)) {
-      if (it == 0) st.error = "state: energy is not finite at the initial guess";
-      break;
-    }
-    if (nc == 0) {
-      // without constraint rows the residual is the gradient alone: test it before factoring,
-      // so the converged (last) iteration of every call costs an assembly, not also a factor
-      // and a solve (the same test as below, which then only runs with constraints)
-      double r0 = 0.0;
-      for (int i = lo; i <= hi; ++i) {
-        r0 = std::max(r0, d.grad[i].head<3>().cwiseAbs().maxCoeff() / fs);
-        r0 = std::max(r0, d.grad[i].tail<3>().cwiseAbs().maxCoeff() / ts);
-      }
-      if (r0 < s.tolerance) {
-        st.residual = r0;
-        st.converged = true;
+    if (!(reuse_assembly && fresh)) {
+      energy = assemble(m, d, lf, !chord);
+      fresh = true;
+      if (!std::isfinite(energy)) {
+        if (it == 0) st.error = "state: energy is not finite at the initial guess";
         break;
       }
+      if (nc == 0) {
+        // without constraint rows the residual is the gradient alone: test it before factoring,
+        // so the converged (last) iteration of every call costs an assembly, not also a factor
+        // and a solve (the same test as after the factor, which then only runs with constraints)
+        r0 = residual_max(m, d.grad, lo, hi);
+        if (early) {
+          st.residual = r0;
+          if (!std::isfinite(r0)) break;
+        }
+        if (r0 < s.tolerance) {
+          st.residual = r0;
+          st.converged = true;
+          break;
+        }
+        if (early && last_step < kRoundOffStep && r0 < noise) {
+          st.converged = true;
+          break;
+        }
+      }
     }
+    if (early && st.iterations >= s.max_iterations) break;
     bool ok = false, solved = false;
     if (chord) {
       ok = true;
@@ -186,18 +216,25 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       for (int i = lo; i <= hi; ++i) d.hess.rot_extra[i] = -0.5 * hat(lf * d.torque[i]);
       ok = d.hess.factor_lu(lo, hi, mu * sp, mu * sr);
       while (!ok) {
-        mu = (mu == 0.0) ? 1e-3 : mu * 10.0;
-        if (mu > 1e12) break;
+        mu = (mu == 0.0) ? kFirstShift : mu * 10.0;
+        if (mu > kMaxShift) break;
         ok = d.hess.factor_lu(lo, hi, mu * sp, mu * sr);
       }
+    } else if (shift_hint != nullptr && mu == 0.0) {
+      // the same grid as the search below, downward from the caller's last answer (fewer failed
+      // factorisations where the matrix stays indefinite from call to call); the step is solved
+      // below, from the factor it leaves
+      const double used = factor_min_shift(d.hess, lo, hi, sp, sr, kFirstShift, kShiftGridPoints, *shift_hint);
+      ok = used >= 0.0;
+      if (ok) mu = used;
     } else {
       // factor, shifting the diagonal until positive definite; the unconstrained step comes
       // with it (factor_solve: the forward substitution inside the factor's pass)
       for (int i = lo; i <= hi; ++i) d.rhs[i] = -d.grad[i];
       ok = d.hess.factor_solve(lo, hi, mu * sp, mu * sr, d.rhs, d.step);
       while (!ok) {
-        mu = (mu == 0.0) ? 1e-3 : mu * 10.0;
-        if (mu > 1e12) break;
+        mu = (mu == 0.0) ? kFirstShift : mu * 10.0;
+        if (mu > kMaxShift) break;
         ok = d.hess.factor_solve(lo, hi, mu * sp, mu * sr, d.rhs, d.step);
       }
       solved = ok;
@@ -240,31 +277,34 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
         for (int i = lo; i <= hi; ++i) d.step[i] -= lam(k) * d.kinv_bt[k][i];
     }
     for (int k = 0; k < nc; ++k) d.lambda[k] = lam(k);
-    // residual of the first-order conditions, g + B^T lambda, and constraint violation
-    double res = 0.0;
-    for (int i = lo; i <= hi; ++i) d.rhs[i] = d.grad[i];
-    for (int k = 0; k < nc; ++k) {
-      const LinearConstraint& c = d.constraints[k];
-      d.rhs[c.node_a] += lam(k) * c.coef_a;
-      if (c.node_b >= 0) d.rhs[c.node_b] += lam(k) * c.coef_b;
+    // residual of the first-order conditions, g + B^T lambda (into d.rhs; without rows: the
+    // gradient, r0), and constraint violation
+    double res = r0;
+    if (nc > 0) {
+      for (int i = lo; i <= hi; ++i) d.rhs[i] = d.grad[i];
+      for (int k = 0; k < nc; ++k) {
+        const LinearConstraint& c = d.constraints[k];
+        d.rhs[c.node_a] += lam(k) * c.coef_a;
+        if (c.node_b >= 0) d.rhs[c.node_b] += lam(k) * c.coef_b;
+      }
+      res = residual_max(m, d.rhs, lo, hi);
     }
-    for (int i = lo; i <= hi; ++i) {
-      res = std::max(res, d.rhs[i].head<3>().cwiseAbs().maxCoeff() / fs);
-      res = std::max(res, d.rhs[i].tail<3>().cwiseAbs().maxCoeff() / ts);
-    }
+    const std::vector<Vec6>& kkt = nc > 0 ? d.rhs : d.grad;
     double viol = 0.0;
     for (int k = 0; k < nc; ++k) viol = std::max(viol, std::abs(row_residual(d.constraints[k], d.pos)) / m.length);
-    st.residual = std::max(res, viol);
-    if (!std::isfinite(st.residual)) break;
     double step_size = 0.0;  // [1] largest |dp|/L or |dphi| of the Newton step
     for (int i = lo; i <= hi; ++i)
       step_size = std::max({step_size, d.step[i].head<3>().norm() / m.length, d.step[i].tail<3>().norm()});
-    // a residual below tolerance, or a Newton step at round-off of the state (the residual of a
-    // stiff rod cannot drop below eps * EA/l * L, while the step it implies does)
-    const double noise = std::max(s.tolerance, 1e3 * m.residual_floor);
-    if (st.residual < s.tolerance || (step_size < 1e-13 && st.residual < noise)) {
-      st.converged = true;
-      break;
+    last_step = step_size;
+    if (!early) {
+      st.residual = std::max(res, viol);
+      if (!std::isfinite(st.residual)) break;
+      // a residual below tolerance, or a Newton step at round-off of the state with the
+      // residual at its noise floor
+      if (st.residual < s.tolerance || (step_size < kRoundOffStep && st.residual < noise)) {
+        st.converged = true;
+        break;
+      }
     }
     // chord: the kept factor no longer contracts the residual fast enough; redo with a fresh one
     // (and a failed chord iteration ends reuse for this call: near the round-off floor of a
@@ -275,7 +315,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       continue;
     }
     prev_res = st.residual;
-    if (st.iterations >= s.max_iterations) break;
+    if (!early && st.iterations >= s.max_iterations) break;
     ++st.iterations;
 #ifdef ROD_TRACE
     std::fprintf(stderr, "it %d res %.3e mu %.1e E %.9e\n", st.iterations, st.residual, mu, energy);
@@ -286,12 +326,8 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     for (int i = lo; i <= hi; ++i) {
       max_disp = std::max(max_disp, d.step[i].head<3>().norm());
       max_rot = std::max(max_rot, d.step[i].tail<3>().norm());
-      slope += d.rhs[i].dot(d.step[i]);
+      slope += kkt[i].dot(d.step[i]);
     }
-    double t = 1.0;
-    if (max_rot > s.max_rotation_step) t = s.max_rotation_step / max_rot;
-    if (max_disp > s.max_displacement_step * m.length) t = std::min(t, s.max_displacement_step * m.length / max_disp);
-    const double rr0 = residual_merit(m, d, lam, lo, hi, d.pos);
     if (chord && !torques && !(slope < 0.0)) {
       have_factor = false;  // refresh before touching the shift
       chord_allowed = false;
@@ -300,35 +336,41 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     }
     if (!torques && !(slope < 0.0)) {
       // not a descent direction of the merit: make the matrix more positive and retry
-      mu = (mu == 0.0) ? 1e-2 : mu * 10.0;
+      mu = (mu == 0.0) ? kRetryShift : mu * 10.0;
       ++st.line_search_failures;
-      if (mu > 1e12) break;
+      if (mu > kMaxShift) break;
       continue;
     }
+    // a call still going after plain_iterations turns the re-solve on (sticky)
+    relax = relax || (s.relax_positions && st.iterations > s.plain_iterations);
+    double t = 1.0;
+    if (max_rot > s.max_rotation_step) t = s.max_rotation_step / max_rot;
+    if (max_disp > s.max_displacement_step * m.length) t = std::min(t, s.max_displacement_step * m.length / max_disp);
+    const double rr0 = torques ? residual_merit(m, d, lam, lo, hi, d.pos) : 0.0;
     double lam_b = 0.0;  // sum lambda_k B_k . step
     for (int k = 0; k < nc; ++k) lam_b += lam(k) * row_dot(d.constraints[k], d.step);
     const double scale = std::abs(energy) + fs * m.length;
-    const bool relax = s.relax_positions;
     bool accepted = false;
-    for (int ls = 0; ls < 40; ++ls) {
-      set_trial(d, 0, lo, hi, t);
+    for (int ls = 0; ls < s.line_search_trials; ++ls) {
+      set_trial(d, d.first, lo, hi, t);
       double et = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
       if (relax) {
         for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
-        if (relax_positions(m, d, lf, lo, hi, s.reuse_factor)) {
+        bool better = relax_positions(m, d, lf, lo, hi, s.reuse_factor);
+        if (better) {
           const double er = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
-          if (std::isfinite(er) && er <= et) et = er;
-          else for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
-        } else {
-          for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
+          better = std::isfinite(er) && er <= et;
+          if (better) et = er;
         }
+        if (!better)
+          for (int i = lo; i <= hi; ++i) d.trial_pos[i] = d.saved_trial_pos[i];
       }
       if (torques) {
         // Armijo on |r|^2 along the exact Newton direction (slope -2 |r|^2)
         const double er = assemble_at(m, d, lf, false, d.trial_pos, d.trial_rot, d.trial_spin);
         const double rr = std::isfinite(er) ? residual_merit(m, d, lam, lo, hi, d.trial_pos) : er;
         // at the noise floor of the residual the Armijo test is noise: take the Newton step
-        if (std::isfinite(rr) && (rr <= (1.0 - 1e-4 * t) * rr0 || (st.residual < noise && !chord))) {
+        if (std::isfinite(rr) && (rr <= (1.0 - kArmijo * t) * rr0 || (st.residual < noise && !chord))) {
           accepted = true;
           break;
         }
@@ -338,8 +380,8 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
       }
       const double dm = (et - energy) + t * lam_b;
       // below round-off of the energy the Armijo test is noise: accept a decrease-predicting step
-      if (std::isfinite(et) &&
-          (dm <= 1e-4 * t * slope || -t * slope < 1e-13 * scale || (st.residual < noise && !chord))) {
+      if (std::isfinite(et) && (dm <= kArmijo * t * slope || -t * slope < kEnergyRoundOff * scale ||
+                                (st.residual < noise && !chord))) {
         accepted = true;
         break;
       }
@@ -354,35 +396,44 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf)
     }
     if (!accepted) {
       ++st.line_search_failures;
-      mu = (mu == 0.0) ? 1e-2 : mu * 10.0;
-      if (mu > 1e12) break;
+      mu = (mu == 0.0) ? kRetryShift : mu * 10.0;
+      if (mu > kMaxShift) break;
       continue;
     }
     take_trial(d, lo, hi);
+    fresh = false;
     last_full = (t == 1.0);
+    // a step the line search or the step limit had to cut is where the rotations lead and the
+    // stiff position modes lag: from here on re-solve positions at each trial
+    if (t < 1.0 && s.relax_positions) relax = true;
     // Levenberg-Marquardt style: an indefinite matrix whose shifted step had to be cut hard
     // asks for more shift (a smaller, better-aimed step); a full step lets the shift decay
     if (mu > 0.0 && !chord) {
-      if (t < 0.25) mu = std::min(mu * 10.0, 1e10);  // cut by the line search or the step limit
-      else mu = (mu < 1e-3) ? 0.0 : mu * 0.1;
+      if (t < kHardCut) mu = std::min(mu * 10.0, kMaxCutShift);  // cut by the line search or the step limit
+      else mu = (mu < kFirstShift) ? 0.0 : mu * 0.1;
     }
   }
-  assemble(m, d, lf, false);
+  if (!(reuse_assembly && fresh)) assemble(m, d, lf, false);
   st.energy = d.elastic_energy + d.potential_energy + d.load_energy;
   st.elastic_energy = d.elastic_energy;
   return st;
 }
 
 void place_rigidly(const RodModel& m, RodData& d) {
+  // a proper rotation (exp of its log) and rotate_left's polar correction, so that thousands of
+  // rigid moves in a row do not let the node rotations drift off SO(3): g M with a slightly
+  // non-orthogonal g compounds (nav moves a free catheter like this every substep; ~1300 such
+  // moves in its Y-tube walk leave a matrix no shift factors)
   const int f = d.first;
-  const Mat3 g = d.clamp_rot * d.rot[f].transpose();
+  const Vec3 dphi = logmap(d.clamp_rot * d.rot[f].transpose());
+  const Mat3 g = expmap(dphi);
   const Vec3 p0 = d.pos[f];
-  const Vec3 dphi = logmap(g);
   for (int i = f; i < m.nnode(); ++i) {
     d.pos[i] = d.clamp_pos + g * (d.pos[i] - p0);
-    d.rot[i] = g * d.rot[i];
+    rotate_left(d.rot[i], dphi);
     d.spin[i] += dphi;
   }
+  d.pos[f] = d.clamp_pos;
   d.rot[f] = d.clamp_rot;
 }
 

@@ -57,4 +57,12 @@ struct BlockTridiag {
   void multiply(int lo, int hi, const std::vector<Vec6>& x, std::vector<Vec6>& y) const;
 };
 
+// factors K + diag(mu sp I3, mu sr I3) with the smallest mu of the grid 0, g1, 10 g1, ...,
+// gK (built by repeated products, K = kmax) that is positive definite: the same mu as the plain
+// upward search from 0, but searched downward from grid index `hint` (the last call's answer;
+// SPD at mu stays SPD at any larger mu), so a persistently indefinite matrix costs ~3
+// factorisations instead of one per grid step. Returns the mu used (the factor is of it), or -1
+// if none factors; `hint` becomes the index found.
+double factor_min_shift(BlockTridiag& k, int lo, int hi, double sp, double sr, double g1, int kmax, int& hint);
+
 }  // namespace cathlab::rod
