@@ -66,7 +66,14 @@ bool predict(const Model& m, State& st, const rod::Vec6& x1, int old_first) {
   return true;
 }
 
-void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const WallPotential& wall) {
+void assemble_elastic(const rod::RodModel& rm, rod::RodData& d) {
+  const rod::ExternalPotential* wall = d.potential;
+  d.potential = nullptr;
+  rod::assemble(rm, d, 1.0, true);
+  d.potential = wall;
+}
+
+void place(const Model& m, State& st, const rod::Vec6& x1, int old_first) {
   rod::RodData& d = st.rod;
   const int f = d.first, lo = f + 1, hi = m.nnode() - 1;
   Placement how = m.settings.placement;
@@ -84,10 +91,7 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
       break;
     case Placement::tangential: {
       // elastic Hessian only: contact enters as the tangent-plane restriction
-      const rod::ExternalPotential* pot = d.potential;
-      d.potential = nullptr;
-      rod::assemble(st.rodm, d, 1.0, true);
-      d.potential = pot;
+      assemble_elastic(st.rodm, d);
       rod::BlockTridiag& k = d.hess;
       for (int i = lo; i <= hi; ++i) d.rhs[i].setZero();
       d.rhs[lo] = -(k.off[f].transpose() * x1);  // -K_21 y_1
@@ -104,25 +108,21 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
         d.rhs[j] = p * d.rhs[j];
       }
       // 0, 1e-8, ..., 1e3 on the positions (12 grid points)
-      const bool ok = factor_min_shift(k, lo, hi, 1.0, 0.0, 1e-8, 12, st.placement_shift_hint) >= 0.0;
+      const bool ok = rod::factor_min_shift(k, lo, hi, 1.0, 0.0, 1e-8, 12, st.placement_shift_hint) >= 0.0;
       if (ok) {
         k.solve(lo, hi, d.rhs, d.step);
         bool finite = true;
         for (int i = lo; i <= hi && finite; ++i) finite = d.step[i].allFinite();
         if (finite) {
-          // the trivial guess in the rod's trial arrays, then compare energies
+          // the trivial guess in the rod's trial arrays, then compare energies (elastic + wall)
           rod::copy_to_trial(d, f, hi);
           d.trial_pos[f] = d.clamp_pos;
           d.trial_rot[f] = d.clamp_rot;
-          const rod::ExternalPotential* keep = d.potential;
-          d.potential = &wall;
-          wall.begin_passes(f, std::clamp(d.gauss_points, 1, 4));
           const double e_trivial = rod::energy_at(st.rodm, d, 1.0, d.trial_pos, d.trial_rot, d.trial_spin);
           apply_step(d, lo, hi);
           d.pos[f] = d.clamp_pos;
           d.rot[f] = d.clamp_rot;
           const double e_placed = rod::energy_at(st.rodm, d, 1.0, d.pos, d.rot, d.spin);
-          d.potential = keep;
           if (!(e_placed <= e_trivial)) {
             rod::take_trial(d, lo, hi);
             ++st.placement_rejects;
@@ -136,24 +136,9 @@ void place(const Model& m, State& st, const rod::Vec6& x1, int old_first, const 
   d.rot[f] = d.clamp_rot;
 }
 
-bool move_rigidly_if_free(const Model& m, State& st, const WallPotential& wall) {
-  // rigid with the insertion node: a proper rotation (exp of its log) and rotate_left's polar
-  // correction, so that thousands of rigid substeps in a row do not let the node rotations
-  // drift off SO(3) (g M with a slightly non-orthogonal g compounds; seen: the factorisation
-  // failing at every shift after ~1300 rigid substeps in the Y-tube walk)
-  rod::RodData& d = st.rod;
-  const int f = d.first;
-  const rod::Vec3 dphi = rod::logmap(d.clamp_rot * d.rot[f].transpose());
-  const rod::Mat3 g = rod::expmap(dphi);
-  const rod::Vec3 p0 = d.pos[f];
-  for (int i = f; i < m.nnode(); ++i) {
-    d.pos[i] = d.clamp_pos + g * (d.pos[i] - p0);
-    rod::rotate_left(d.rot[i], dphi);
-    d.spin[i] += dphi;
-  }
-  d.pos[f] = d.clamp_pos;
-  d.rot[f] = d.clamp_rot;
-  return wall.certainly_free(d, st.rodm);
+bool move_rigidly_if_free(State& st, const WallPotential& wall) {
+  rod::place_rigidly(st.rodm, st.rod);  // rigid with the insertion node, kept on SO(3)
+  return wall.certainly_free(st.rod, st.rodm);
 }
 
 }  // namespace cathlab::nav
