@@ -18,7 +18,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND CMAKE_CXX_COMPILER_ID MATCH
 endif()
 # the fuzz build instruments everything for libFuzzer + ASan; in the packed kernels (always-inlined
 # pack arithmetic over stack arrays) that instrumentation took clang ~6 min and 3.4 GB per file
-# (CI, session 3). They are pure arithmetic on arrays the caller sized and the fuzz targets reach
+# (measured in CI). They are pure arithmetic on arrays the caller sized and the fuzz targets reach
 # them only through the rod solver, so they are built uninstrumented there; the ASan stage (GCC)
 # still checks them.
 if(CATHLAB_FUZZ)

@@ -91,7 +91,7 @@ TEST(YTube, TwistProducesTorsionOnlyWhereConfined) {
   // "no torsion": 2e-4 of the applied 0.5 rad and 10x below the azimuth check above. What is
   // left is the relaxation's stopping rule (1e-5 N), not round-off: measured 1.0e-6 rad with
   // re-solved positions from the first Newton iteration, 1.5e-5 rad with two plain iterations
-  // first (the default since session 3); the confined case below carries 0.022 rad
+  // first (the default); the confined case below carries 0.022 rad
   EXPECT_LT(trunk_noise, 1e-4);
 
   ASSERT_TRUE(eng.reset(8.5 * kUnit, kRoll0).ok);  // head in the right branch at the junction

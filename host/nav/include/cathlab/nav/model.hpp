@@ -15,10 +15,10 @@
 //  * Insertion (paper Sec. 2: "the insertion point on the catheter, located at the insertion
 //    position, is known"): the insertion node stands for the material point u* itself and sits
 //    on the access point; its element is cut to u_{first+1} - u*, the part in the body (State
-//    holds the rod with that one element's length and stiffness changed). Before session 3 the
-//    node was the material node behind the access point, so the element straddling the sheath
-//    tip was one straight element cantilevered from up to a shaft element (3 mm) behind it: the
-//    free length at the sheath exit was off by up to one element, with a period of one element
+//    holds the rod with that one element's length and stiffness changed). With the material node
+//    behind the access point as the insertion node instead, the element straddling the sheath
+//    tip would be one straight element cantilevered from up to a shaft element (3 mm) behind it: the
+//    free length at the sheath exit would be off by up to one element, with a period of one element
 //    in the push (measured: the tip 0.02 / 0.25 / 0.25 mm off the 1.5 mm model in 5 mm pushes of
 //    the Cobra C2 at 400 mm). A cut element shorter than the tip element is not made (its
 //    stiffness ~1/l^3 would be the stiffest in the rod): then the next node is the insertion
