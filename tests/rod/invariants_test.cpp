@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <atomic>
+#include <cstdint>
 #include <cstdlib>
 #include <cmath>
 #include <cstring>
@@ -55,22 +56,37 @@ TEST(Invariants, SolveAllocatesNothingOnceSized) {
   d.constraints.push_back(c);
   SolverSettings s;
   s.load_steps = 2;
-  for (const bool reuse : {false, true}) {  // chord Newton factors the relaxation into relax_hess
-    s.reuse_factor = reuse;
-    RodData dr = d;  // copies allocate; only the solve below is counted
-    const long before = g_allocs.load();
-    const Status st = solve(m, dr, s);
-    ASSERT_TRUE(set_first_active(m, dr, 10));
-    place_rigidly(m, dr);
-    const Status st2 = newton(m, dr, s, 1.0);
-    const long after = g_allocs.load();
-    EXPECT_TRUE(st.converged) << reuse;
-    EXPECT_TRUE(st2.converged) << reuse;
-    EXPECT_EQ(after - before, 0) << reuse;
-  }
+  RodData dr = d;  // copies allocate; only the solve below is counted
+  const long before = g_allocs.load();
+  const Status st = solve(m, dr, s);
+  ASSERT_TRUE(set_first_active(m, dr, 10));
+  place_rigidly(m, dr);
+  const Status st2 = newton(m, dr, s, 1.0);
+  const long after = g_allocs.load();
+  EXPECT_TRUE(st.converged);
+  EXPECT_TRUE(st2.converged);
+  EXPECT_EQ(after - before, 0);
 }
 
+// a cantilever under a tip force and torque in 3 load steps (block-LU path): the same solve
+// twice, with an unrelated solve between them, is bit-identical (no state outlives a call but
+// what RodData carries), on every kernel this CPU runs. Bits are compared within one kernel
+// only: the packed kernels sum in another order than the scalar one. Each kernel must also land
+// on the stored equilibrium, so that a change which moves the solver's answer or its path fails
+// here and not only one that makes it non-repeatable. The stored tip and iteration count are
+// this code's (Release, GCC 12, x86-64; scalar, sse2, avx2 and avx512 all gave 12 iterations
+// and tips within 3e-16 m of each other). The run ends at the round-off stop (residual ~1.5e-8,
+// at the stiff rod's noise floor, not below the 1e-10 tolerance), which other rounding may
+// reach one iteration sooner or later: hence the slack on the count.
+constexpr double kTipX = 0.76237282969087161, kTipY = -0.57142456779545314, kTipZ = 0.13631199664453489;
+constexpr double kTipTolerance = 1e-10;  // [m] rod of 1 m; the kernels' spread is ~3e-16
+constexpr int kIterations = 12, kIterationSlack = 1;
 TEST(Invariants, DeterministicBitForBit) {
+  struct Result {
+    std::uint64_t hash = 0;
+    Vec3 tip = Vec3::Zero();
+    int iterations = 0;
+  };
   auto run = [] {
     RodModel m = test::straight_rod(40, Variant::midpoint);
     RodData d;
@@ -79,17 +95,37 @@ TEST(Invariants, DeterministicBitForBit) {
     d.torque.back() = Vec3(0.2, 0.1, 0.0);
     SolverSettings s;
     s.load_steps = 3;
-    solve(m, d, s);
-    std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the state bytes
+    const Status st = solve(m, d, s);
+    Result r;
+    r.hash = 1469598103934665603ull;  // FNV-1a over the state bytes
     for (int i = 0; i < m.nnode(); ++i) {
       unsigned char buf[sizeof(double) * 12];
       std::memcpy(buf, d.pos[i].data(), sizeof(double) * 3);
       std::memcpy(buf + 24, d.rot[i].data(), sizeof(double) * 9);
-      for (unsigned char b : buf) h = (h ^ b) * 1099511628211ull;
+      for (unsigned char b : buf) r.hash = (r.hash ^ b) * 1099511628211ull;
     }
-    return h;
+    r.tip = d.pos.back();
+    r.iterations = st.converged ? st.iterations : -1;
+    return r;
   };
-  EXPECT_EQ(run(), run());
+  auto other = [] {  // another problem through the same code paths
+    RodModel m = test::straight_rod(25, Variant::midpoint);
+    RodData d;
+    make_data(m, d);
+    d.force.back() = Vec3(0, 1.5, -0.5);
+    return solve(m, d, SolverSettings{}).converged;
+  };
+  const std::string before = element_kernel();
+  for (const char* k : {"scalar", "sse2", "avx2", "avx512"}) {
+    if (!set_element_kernel(k)) continue;
+    const Result a = run();
+    ASSERT_TRUE(other()) << k;
+    const Result b = run();
+    EXPECT_EQ(a.hash, b.hash) << k;
+    EXPECT_LE((a.tip - Vec3(kTipX, kTipY, kTipZ)).norm(), kTipTolerance) << k;
+    EXPECT_NEAR(a.iterations, kIterations, kIterationSlack) << k << " (-1: not converged)";
+  }
+  set_element_kernel(before.c_str());
 }
 
 TEST(Invariants, InternalForcesBalanceTheLoads) {

@@ -154,13 +154,11 @@ std::shared_ptr<const Model> make_model(std::shared_ptr<const vessel::Scene> sce
   so.max_cuts = 0;
   // the relaxation's loop shape (relax.cpp): tests on each assembly before it is factored, an
   // assembly reused until a step is taken and left as the converged state's, plain iterations
-  // without the position re-solve first, fewer line-search trials; full Newton only (a chord
-  // iteration assembles no Hessian, and the predictor needs the converged state's)
+  // without the position re-solve first, fewer line-search trials
   so.test_before_factor = true;
   so.reuse_assembly = true;
   so.plain_iterations = settings.plain_newton_iterations;
   so.line_search_trials = kLineSearchTrials;
-  so.reuse_factor = false;
   return m;
 }
 

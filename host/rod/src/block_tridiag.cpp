@@ -231,7 +231,7 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   // the core overlap them. It is a symmetric permutation of K, so the pivots are all positive
   // exactly when K is SPD, as in the top-down order. Top part: cfac[i] couples i to i-1
   // (lo < i <= k); bottom part: cfac[j] couples j to j+1 (k < j < hi); the middle's coupling to
-  // k+1 is twist_g.
+  // k+1 is middle_coupling.
   // Hand-written fixed-size loops: Eigen's triangular solves on a 6x6 right-hand side go
   // through its dynamic trsm kernels (packing).
   // Partitioned order (chains of >= kPartitionMin * lanes blocks, a packed kernel active):
@@ -244,7 +244,7 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   // symmetric permutation of K: every pivot positive exactly when K is SPD, as before. The
   // lanes' factor is 93 packs per step (L, 1/D, G, V = H D; tridiag_soa_impl.inc, round 2).
   lu_active = false;
-  twist = -1;
+  middle_block = -1;
   part_lanes = 0;
   if (const int pr = tri_partitioned(*this, lo, hi, shift_pos, shift_rot, nullptr, nullptr, nullptr); pr >= 0)
     return pr == 1;
@@ -271,9 +271,9 @@ bool BlockTridiag::factor(int lo, int hi, double shift_pos, double shift_rot) {
   }
   shifted(diag[k], shift_pos, shift_rot, lfac[k]);
   eliminate(off[k - 1].transpose(), lfac[k - 1], linv[k - 1], cfac[k], lfac[k]);
-  eliminate(off[k], lfac[k + 1], linv[k + 1], twist_g, lfac[k]);
+  eliminate(off[k], lfac[k + 1], linv[k + 1], middle_coupling, lfac[k]);
   if (!ldlt6(lfac[k], linv[k])) return false;
-  twist = k;
+  middle_block = k;
   return true;
 }
 
@@ -284,7 +284,7 @@ bool BlockTridiag::factor_solve(int lo, int hi, double shift_pos, double shift_r
   // separators are solved as in solve(), and the backward pass reads z from there. The same
   // sums in the same order as factor() + solve(). Elsewhere factor() then solve().
   lu_active = false;
-  twist = -1;
+  middle_block = -1;
   part_lanes = 0;
   double left[8][6], right[8][6];
   const int pr = tri_partitioned(*this, lo, hi, shift_pos, shift_rot, b.data()->data(), left, right);
@@ -342,7 +342,7 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
     fns.backward(v, x.data()->data(), vs);
     return;
   }
-  if (twist < 0) {
+  if (middle_block < 0) {
     // forward: L z = b (unit blocks); backward: L^T x = D^{-1} z
     for (int i = lo; i <= hi; ++i) {
       Vec6 r = b[i];
@@ -359,7 +359,7 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
     return;
   }
   // twisted: forward from both ends to the middle, the middle, then outward from it
-  const int k = twist;
+  const int k = middle_block;
   for (int i = lo, j = hi; i < k || j > k; ++i, --j) {
     if (i < k) {
       Vec6 r = b[i];
@@ -377,7 +377,7 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
   {
     Vec6 r = b[k];
     r.noalias() -= cfac[k] * x[k - 1];
-    r.noalias() -= twist_g * x[k + 1];
+    r.noalias() -= middle_coupling * x[k + 1];
     unit_lower(lfac[k], r);
     r = r.cwiseProduct(linv[k]);
     unit_upper(lfac[k], r);
@@ -392,7 +392,7 @@ void BlockTridiag::solve(int lo, int hi, const std::vector<Vec6>& b, std::vector
     }
     if (j <= hi) {
       Vec6 r = x[j].cwiseProduct(linv[j]);
-      r.noalias() -= (j - 1 == k ? twist_g : cfac[j - 1]).transpose() * x[j - 1];
+      r.noalias() -= (j - 1 == k ? middle_coupling : cfac[j - 1]).transpose() * x[j - 1];
       unit_upper(lfac[j], r);
       x[j] = r;
     }

@@ -26,7 +26,6 @@ void make_data(const RodModel& m, RodData& d) {
   d.saved_rot = d.rot;
   d.saved_spin = d.spin;
   d.hess.resize(nn);
-  d.relax_hess.resize(nn);
   d.constraints.clear();
   d.constraints.reserve(kMaxConstraints);
   d.first = 0;

@@ -4,7 +4,6 @@
 #include <Eigen/Cholesky>
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #ifdef ROD_TRACE
 #include <cstdio>
 #endif
@@ -79,24 +78,18 @@ double residual_merit(const RodModel& m, const RodData& d, const VecC& lam, int 
 // that make plain Newton crawl through large rotations are relaxed at each trial). Assembles at
 // the trial into d.grad / d.hess; false (trial_pos partly moved or not) if that assembly is not
 // finite or the position block is not positive definite.
-// `keep_factor`: factor into d.relax_hess so that d.hess's factor survives (chord Newton)
-bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi, bool keep_factor) {
+bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi) {
   if (!std::isfinite(assemble_at(m, d, lf, true, d.trial_pos, d.trial_rot, d.trial_spin))) return false;
-  BlockTridiag& kt = keep_factor ? d.relax_hess : d.hess;
   for (int i = lo; i <= hi; ++i) {
-    if (keep_factor) {
-      kt.diag[i] = d.hess.diag[i];
-      kt.off[i] = d.hess.off[i];
-    }
-    kt.diag[i].bottomRows<3>().setZero();
-    kt.diag[i].rightCols<3>().setZero();
-    kt.diag[i].bottomRightCorner<3, 3>().setIdentity();
-    kt.off[i].bottomRows<3>().setZero();
-    kt.off[i].rightCols<3>().setZero();
+    d.hess.diag[i].bottomRows<3>().setZero();
+    d.hess.diag[i].rightCols<3>().setZero();
+    d.hess.diag[i].bottomRightCorner<3, 3>().setIdentity();
+    d.hess.off[i].bottomRows<3>().setZero();
+    d.hess.off[i].rightCols<3>().setZero();
     d.rhs[i].head<3>() = -d.grad[i].head<3>();
     d.rhs[i].tail<3>().setZero();
   }
-  if (!kt.factor_solve(lo, hi, 0.0, 0.0, d.rhs, d.rhs)) return false;
+  if (!d.hess.factor_solve(lo, hi, 0.0, 0.0, d.rhs, d.rhs)) return false;
   // constraint rows with a position part are restored exactly (rotation parts: held anyway)
   int rows[kMaxConstraints];
   int nr = 0;
@@ -119,7 +112,7 @@ bool relax_positions(const RodModel& m, RodData& d, double lf, int lo, int hi, b
       for (int i = lo; i <= hi; ++i) y[i].setZero();
       y[c.node_a] += pos_part(c.coef_a);
       if (c.node_b >= 0) y[c.node_b] += pos_part(c.coef_b);
-      kt.solve(lo, hi, y, y);
+      d.hess.solve(lo, hi, y, y);
       r(a) = row_dot(c, d.rhs) - row_residual(c, d.trial_pos);
     }
     for (int a = 0; a < nr; ++a)
@@ -163,21 +156,14 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
   // the residual of a stiff rod cannot drop below eps * EA/l * L, while the step it implies does
   const double noise = std::max(s.tolerance, kNoiseOverRoundOff * m.residual_floor);
   const bool early = s.test_before_factor && nc == 0;
-  // a chord iteration assembles no Hessian, so a kept assembly is only ever a full one
-  const bool reuse_assembly = s.reuse_assembly && !s.reuse_factor;
   double mu = 0.0;
-  // chord Newton state: a factor of the Newton matrix to keep, its age, the last residual
-  bool have_factor = false, last_full = false, chord_allowed = s.reuse_factor;
-  int age = 0;
-  double prev_res = std::numeric_limits<double>::infinity();
   double energy = 0.0, r0 = 0.0;  // of the last assembly (r0: its gradient's residual, nc == 0)
   bool fresh = false;        // no step taken since the last assembly (reuse_assembly)
   double last_step = 1.0;    // [1] size of the last Newton step (the round-off stop of `early`)
   bool relax = s.relax_positions && s.plain_iterations <= 0;  // re-solve positions at each trial
   for (int it = 0;; ++it) {
-    const bool chord = chord_allowed && have_factor && last_full && age < s.reuse_max_age;
-    if (!(reuse_assembly && fresh)) {
-      energy = assemble(m, d, lf, !chord);
+    if (!(s.reuse_assembly && fresh)) {
+      energy = assemble(m, d, lf, true);
       fresh = true;
       if (!std::isfinite(energy)) {
         if (it == 0) st.error = "state: energy is not finite at the initial guess";
@@ -205,10 +191,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
     }
     if (early && st.iterations >= s.max_iterations) break;
     bool ok = false, solved = false;
-    if (chord) {
-      ok = true;
-      ++age;
-    } else if (torques) {
+    if (torques) {
       // dead torques: the trivialised gradient moves as G(exp(a) M) = G + (H - [G]/2) a, so the
       // exact Newton matrix has -[lf tau_i]/2 on each loaded rotation block (non-symmetric, and
       // its symmetric part may be indefinite where the equilibrium is fine): block LU, and the
@@ -240,12 +223,8 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
       solved = ok;
     }
     if (!ok) break;
-    if (!chord) {
-      ++st.factorizations;
-      if (mu > 0.0) ++st.shifted_factors;
-      have_factor = true;
-      age = 0;
-    }
+    ++st.factorizations;
+    if (mu > 0.0) ++st.shifted_factors;
     // unconstrained step (unless factor_solve made it), then the constraint correction (eq. 25
     // via the Schur complement)
     if (!solved) {
@@ -306,15 +285,6 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
         break;
       }
     }
-    // chord: the kept factor no longer contracts the residual fast enough; redo with a fresh one
-    // (and a failed chord iteration ends reuse for this call: near the round-off floor of a
-    // stiff rod a stale factor can alternate with the fresh one without converging)
-    if (chord && !(st.residual <= s.reuse_contraction * prev_res)) {
-      have_factor = false;
-      chord_allowed = false;
-      continue;
-    }
-    prev_res = st.residual;
     if (!early && st.iterations >= s.max_iterations) break;
     ++st.iterations;
 #ifdef ROD_TRACE
@@ -327,12 +297,6 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
       max_disp = std::max(max_disp, d.step[i].head<3>().norm());
       max_rot = std::max(max_rot, d.step[i].tail<3>().norm());
       slope += kkt[i].dot(d.step[i]);
-    }
-    if (chord && !torques && !(slope < 0.0)) {
-      have_factor = false;  // refresh before touching the shift
-      chord_allowed = false;
-      --st.iterations;
-      continue;
     }
     if (!torques && !(slope < 0.0)) {
       // not a descent direction of the merit: make the matrix more positive and retry
@@ -356,7 +320,7 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
       double et = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
       if (relax) {
         for (int i = lo; i <= hi; ++i) d.saved_trial_pos[i] = d.trial_pos[i];
-        bool better = relax_positions(m, d, lf, lo, hi, s.reuse_factor);
+        bool better = relax_positions(m, d, lf, lo, hi);
         if (better) {
           const double er = energy_at(m, d, lf, d.trial_pos, d.trial_rot, d.trial_spin);
           better = std::isfinite(er) && er <= et;
@@ -370,29 +334,21 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
         const double er = assemble_at(m, d, lf, false, d.trial_pos, d.trial_rot, d.trial_spin);
         const double rr = std::isfinite(er) ? residual_merit(m, d, lam, lo, hi, d.trial_pos) : er;
         // at the noise floor of the residual the Armijo test is noise: take the Newton step
-        if (std::isfinite(rr) && (rr <= (1.0 - kArmijo * t) * rr0 || (st.residual < noise && !chord))) {
+        if (std::isfinite(rr) && (rr <= (1.0 - kArmijo * t) * rr0 || st.residual < noise)) {
           accepted = true;
           break;
         }
-        if (chord) break;  // a chord step gets one trial, then the Hessian is refreshed
         t *= 0.5;
         continue;
       }
       const double dm = (et - energy) + t * lam_b;
       // below round-off of the energy the Armijo test is noise: accept a decrease-predicting step
       if (std::isfinite(et) && (dm <= kArmijo * t * slope || -t * slope < kEnergyRoundOff * scale ||
-                                (st.residual < noise && !chord))) {
+                                st.residual < noise)) {
         accepted = true;
         break;
       }
-      if (chord) break;  // a chord step gets one trial, then the Hessian is refreshed
       t *= 0.5;
-    }
-    if (!accepted && chord) {
-      have_factor = false;
-      chord_allowed = false;
-      --st.iterations;
-      continue;
     }
     if (!accepted) {
       ++st.line_search_failures;
@@ -402,18 +358,17 @@ Status newton(const RodModel& m, RodData& d, const SolverSettings& s, double lf,
     }
     take_trial(d, lo, hi);
     fresh = false;
-    last_full = (t == 1.0);
     // a step the line search or the step limit had to cut is where the rotations lead and the
     // stiff position modes lag: from here on re-solve positions at each trial
     if (t < 1.0 && s.relax_positions) relax = true;
     // Levenberg-Marquardt style: an indefinite matrix whose shifted step had to be cut hard
     // asks for more shift (a smaller, better-aimed step); a full step lets the shift decay
-    if (mu > 0.0 && !chord) {
+    if (mu > 0.0) {
       if (t < kHardCut) mu = std::min(mu * 10.0, kMaxCutShift);  // cut by the line search or the step limit
       else mu = (mu < kFirstShift) ? 0.0 : mu * 0.1;
     }
   }
-  if (!(reuse_assembly && fresh)) assemble(m, d, lf, false);
+  if (!(s.reuse_assembly && fresh)) assemble(m, d, lf, false);
   st.energy = d.elastic_energy + d.potential_energy + d.load_energy;
   st.elastic_energy = d.elastic_energy;
   return st;

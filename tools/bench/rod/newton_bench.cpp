@@ -104,8 +104,8 @@ void BM_Solve(benchmark::State& state) {
 
 // what the navigation loop does per frame: a small load change, Newton from the last
 // equilibrium. n = 1000 midpoint cantilever bent by a tip force P L^2/EI = 2, the force
-// alternating by +-1 % each step; full Newton vs chord (reuse_factor), with and without the
-// position relaxation of the line search. Counters: iterations and factorizations per re-solve.
+// alternating by +-1 % each step; with and without the position relaxation of the line
+// search. Counters: iterations and factorizations per re-solve.
 void BM_Resolve(benchmark::State& state) {
   const int n = 1000;
   RodModel m = test::straight_rod(n, Variant::midpoint, 1.0, 1.0, 1e8);
@@ -115,8 +115,7 @@ void BM_Resolve(benchmark::State& state) {
   SolverSettings s;
   s.load_steps = 4;
   solve(m, d, s);
-  s.reuse_factor = state.range(0) != 0;
-  s.relax_positions = state.range(1) != 0;
+  s.relax_positions = state.range(0) != 0;
   double its = 0.0, facts = 0.0, runs = 0.0;
   bool ok = true;
   for (auto _ : state) {
@@ -129,8 +128,7 @@ void BM_Resolve(benchmark::State& state) {
   }
   state.counters["iterations"] = its / runs;
   state.counters["factorizations"] = facts / runs;
-  state.SetLabel(std::string(s.reuse_factor ? "chord" : "full") + (s.relax_positions ? "+relax" : "") +
-                 (ok ? "" : " NOT CONVERGED"));
+  state.SetLabel(std::string(s.relax_positions ? "relax" : "plain") + (ok ? "" : " NOT CONVERGED"));
 }
 
 constexpr int kPaper = static_cast<int>(Variant::paper), kMid = static_cast<int>(Variant::midpoint);
@@ -143,6 +141,6 @@ BENCHMARK(BM_FactorSolve)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_FactorSolveFused)->Arg(1000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Factor)->Arg(200)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Solve)->Arg(200)->Arg(1000)->Arg(10000)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_Resolve)->ArgsProduct({{0, 1}, {1, 0}})->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Resolve)->Arg(1)->Arg(0)->Unit(benchmark::kMicrosecond);
 
 }  // namespace

@@ -20,8 +20,10 @@ struct BlockTridiag {
   std::vector<Mat6> lfac;  // (n) L_i: unit lower, strict lower part (the rest is scratch)
   std::vector<Mat6> cfac;  // (n) G_i (SPD path) / S_i^{-1} off_i (LU path)
   std::vector<Vec6> linv;  // (n) 1 / D_i: the block recurrence is latency-bound, multiply not divide
-  Mat6 twist_g = Mat6::Zero();  // twisted factor: the middle block's coupling to the one after it
-  int twist = -1;               // middle block of the last twisted factor(), -1: top-down order
+  // twisted order (factor(), below): the block where the two elimination chains meet, -1 when
+  // the last factor() ran top-down (or partitioned), and that block's coupling to the one after it
+  int middle_block = -1;
+  Mat6 middle_coupling = Mat6::Zero();
   // non-symmetric variant: diag[i] + [0 0; 0 rot_extra[i]] by block LU (Thomas), used when the
   // Newton matrix carries the skew load stiffness of dead torques
   std::vector<Mat3> rot_extra;                     // (n)

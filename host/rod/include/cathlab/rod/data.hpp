@@ -105,7 +105,6 @@ struct RodData {
   std::vector<Mat3> saved_rot;
   std::vector<Vec3> saved_spin;
   BlockTridiag hess;
-  BlockTridiag relax_hess;  // the position relaxation's matrix when the Newton factor is kept
   double lambda[kMaxConstraints] = {};  // multipliers of the last step
 };
 

@@ -29,18 +29,6 @@ struct SolverSettings {
   int load_steps = 1;              // initial number of equal load increments
   int max_cuts = 12;               // halvings of a failed load increment before giving up
   bool relax_positions = true;     // re-solve positions (with constraint rows) at each trial
-  // chord (modified) Newton, opt-in: an iteration keeps the last factor of the Newton matrix
-  // (gradient-only assembly, no factorisation) while (a) the residual fell by at least
-  // reuse_contraction over the previous iteration, (b) the previous step was taken in full,
-  // (c) the factor is at most reuse_max_age iterations old. A chord step gets one line-search
-  // trial (no acceptance at the residual's noise floor); a chord iteration whose residual has
-  // not fallen by reuse_contraction, or whose step is no descent / fails that trial, is redone
-  // at once with a fresh Hessian and ends reuse for this newton() call (load step). Same
-  // equilibrium and tolerance as full Newton; more, cheaper iterations
-  // (Status::factorizations counts the full ones).
-  bool reuse_factor = false;
-  double reuse_contraction = 0.5;  // [1] in (0, 1)
-  int reuse_max_age = 8;           // chord iterations per factor
   // The loop's shape. The defaults are the rod's; nav's relaxation (nav::make_model) runs with
   // the other side of each, for the reason given there (docs/rod.md, "One Newton loop").
   int line_search_trials = 40;     // halvings of the step before the line search gives up (and the shift grows)
@@ -54,7 +42,6 @@ struct SolverSettings {
   // state when it converged) instead of a final gradient-only one. The line search's own
   // assemblies (the position re-solve, the dead-torque merit) write into the same arrays, so a
   // retry after a line search that made any works from the last trial's gradient and matrix.
-  // Off while reuse_factor is on (a chord iteration assembles no Hessian).
   bool reuse_assembly = false;
   // without constraint rows: the convergence tests and the iteration limit run on each assembly,
   // before its factorisation, and the round-off stop (a Newton step below 1e-13 with the
@@ -73,8 +60,7 @@ struct Status {
   int load_increments = 0;   // accepted load increments
   int cuts = 0;              // halved load increments
   int shifted_factors = 0;   // factorizations that needed a diagonal shift
-  int factorizations = 0;    // Hessian assemblies + factorizations of the Newton matrix (chord
-                             // iterations reuse one; without reuse_factor one per iteration)
+  int factorizations = 0;    // Hessian assemblies + factorizations of the Newton matrix, one per iteration
   int line_search_failures = 0;
   const char* error = nullptr;  // bad input (constraint nodes/count), else nullptr
 };
