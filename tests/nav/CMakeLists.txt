@@ -25,3 +25,6 @@ target_include_directories(nav_speed_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} $
 # the lagged Coulomb wall friction (reaches host/nav/src's wall.hpp through the private path)
 cathlab_test(nav_friction_tests friction_test.cpp LIBS cathlab_navio LABELS nav)
 target_include_directories(nav_friction_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/host/nav/src)
+# the allocation-counting operator new / delete of engine_test.cpp pair malloc and free by design;
+# GCC (at -O1, the sanitizer build) reports them as mismatched once they are inlined
+set_source_files_properties(engine_test.cpp PROPERTIES COMPILE_OPTIONS "-Wno-mismatched-new-delete")

@@ -10,7 +10,8 @@
 
 #include "fixtures.hpp"
 
-// counts heap allocations so a test can check that step() allocates nothing
+// counts heap allocations so a test can check that step() allocates nothing (malloc / free by
+// design: tests/nav/CMakeLists.txt turns off GCC's mismatched-new-delete check for this file)
 static std::atomic<long long> g_allocs{0};
 void* operator new(std::size_t n) {
   ++g_allocs;

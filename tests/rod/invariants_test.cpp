@@ -16,7 +16,10 @@
 #include "cathlab/rod/solver.hpp"
 #include "scenes.hpp"
 
-// counts every heap allocation in this test binary (only read around the calls under test)
+// counts every heap allocation in this test binary (only read around the calls under test).
+// The replaced operators pair malloc with free (tests/rod/CMakeLists.txt turns off GCC's
+// mismatched-new-delete check for this file: it sees the replaced delete's free() inlined after
+// a new-expression and reports a mismatch that is not one)
 static std::atomic<long> g_allocs{0};
 void* operator new(std::size_t n) {
   ++g_allocs;
