@@ -53,6 +53,17 @@ TEST(Font, TextIsClippedAtTheImageEdge) {
   SUCCEED();
 }
 
+// pixels of the HUD's warning red in rows [y0, y1) of the right half
+int count_red(const Image& img, int y0, int y1) {
+  int n = 0;
+  for (int y = y0; y < y1; ++y)
+    for (int x = img.width / 2; x < img.width; ++x) {
+      const auto* p = img.pixel(x, y);
+      n += (p[0] == 255 && p[1] == 60) ? 1 : 0;
+    }
+  return n;
+}
+
 TEST(Hud, WarningTurnsTheForceLineRed) {
   Image a, b;
   a.resize(512, 512);
@@ -62,17 +73,8 @@ TEST(Hud, WarningTurnsTheForceLineRed) {
   draw_hud(a, h);
   h.tip_wall_force_n = 0.8;  // above the 0.5 N threshold
   draw_hud(b, h);
-  auto count_red = [](const Image& img) {
-    int n = 0;
-    for (int y = 0; y < 60; ++y)
-      for (int x = 256; x < 512; ++x) {
-        const auto* p = img.pixel(x, y);
-        n += (p[0] == 255 && p[1] == 60) ? 1 : 0;
-      }
-    return n;
-  };
-  EXPECT_EQ(count_red(a), 0);
-  EXPECT_GT(count_red(b), 50);
+  EXPECT_EQ(count_red(a, 0, 60), 0);
+  EXPECT_GT(count_red(b, 0, 60), 50);
 }
 
 TEST(Hud, ARigFaultIsARedLineAboveTheLinkStatus) {
@@ -85,17 +87,8 @@ TEST(Hud, ARigFaultIsARedLineAboveTheLinkStatus) {
   h.rig_fault = "RIG FAULT ENC ERR";
   draw_hud(b, h);
   // red pixels in the bottom-right block only with the fault line
-  auto count_red = [](const Image& img) {
-    int n = 0;
-    for (int y = 420; y < 512; ++y)
-      for (int x = 256; x < 512; ++x) {
-        const auto* p = img.pixel(x, y);
-        n += (p[0] == 255 && p[1] == 60) ? 1 : 0;
-      }
-    return n;
-  };
-  EXPECT_EQ(count_red(a), 0);
-  EXPECT_GT(count_red(b), 50);
+  EXPECT_EQ(count_red(a, 420, 512), 0);
+  EXPECT_GT(count_red(b, 420, 512), 50);
 }
 
 }  // namespace
